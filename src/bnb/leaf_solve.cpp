@@ -99,6 +99,7 @@ class LeafSearch {
   }
   void local_phase(double ua, double ub);
   RelaxedSolution screening();
+  void lightest_at_full_payload();
 
   const FlightLeaf& leaf_;
   const SolveSetup& setup_;
@@ -177,7 +178,18 @@ void LeafSearch::local_phase(double ua, double ub) {
     candidate(capacity(std::clamp(std::floor(cap / step_), ua, ub)));
     candidate(capacity(std::clamp(std::ceil(cap / step_), ua, ub)));
   } else {
+    // An NLP point on an active constraint is often a hair outside it (SLSQP's feasibility
+    // tolerance, NLopt 2.7's success with small violations): nudged capacities either side keep
+    // the incumbent on the boundary instead of leaving it to the interval search's coarser points.
+    const bool had = have_inc_;
+    const double before = inc_score_;
     candidate(cap);
+    for (double rel : {1e-10, 1e-8, 1e-6}) {
+      if (have_inc_ && (!had || inc_score_ > before)) break;
+      for (double c : {cap * (1 + rel), cap * (1 - rel)}) {
+        if (c >= capacity(ua) && c <= capacity(ub)) candidate(c);
+      }
+    }
   }
 }
 
@@ -199,6 +211,23 @@ RelaxedSolution LeafSearch::screening() {
   out.feasible = true;
   out.objective = sum / static_cast<double>(setup_.screening_capacities_mAh.size());
   return out;
+}
+
+// Max-payload with the payload at the top of its range: every capacity that carries it is
+// optimal, so take the lightest (as the closed form does; a Pareto front of payload against mass
+// would otherwise hold a heavier design than needed). It is the min-mass solve of the leaf with
+// that payload on board, over capacities up to the incumbent's.
+void LeafSearch::lightest_at_full_payload() {
+  FlightLeaf loaded = leaf_;
+  loaded.props.mass_fixed_kg += x_hi_;
+  loaded.props.device_payload_kg += x_hi_;
+  SolveSetup s = setup_;
+  s.objective = DesignObjective::kMinMass;
+  s.capacity_max_mAh = inc_cap_;
+  s.extra_payload_min_kg = s.extra_payload_max_kg = 0;
+  LeafSearch inner(loaded, s, opt_, stats_);
+  const RelaxedSolution r = inner.run();
+  if (r.feasible && r.capacity_mAh < inc_cap_) inc_cap_ = r.capacity_mAh;
 }
 
 RelaxedSolution LeafSearch::run() {
@@ -259,6 +288,7 @@ RelaxedSolution LeafSearch::run() {
     stats_.unresolved_bound = is_maximised(setup_.objective) ? unresolved : -unresolved;
   }
   if (!have_inc_) return out;
+  if (payload_ && inc_x_ >= x_hi_ && step_ <= 0) lightest_at_full_payload();
   out.feasible = true;
   out.objective = inc_value_;
   out.capacity_mAh = inc_cap_;

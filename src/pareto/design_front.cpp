@@ -10,7 +10,9 @@
 
 #include <fmt/format.h>
 
+#include "bnb/leaf_solve.hpp"
 #include "core/error.hpp"
+#include "nlp/nlp.hpp"
 #include "pareto/front_math.hpp"
 
 namespace heliodrone::pareto {
@@ -48,8 +50,22 @@ std::vector<double> objective_values(const bnb::Problem& problem, const bnb::Des
     out.assign(objectives.size(), std::numeric_limits<double>::quiet_NaN());
     return out;
   }
-  const auto setup = problem.leaf_setup(point.leaf);
-  const auto s = bnb::state_at(props, setup, problem.constants(), point.capacity_mAh, point.extra_payload_kg);
+  DesignState<double> s;
+  if (problem.closed_form()) {
+    s = bnb::state_at(props, problem.leaf_setup(point.leaf), problem.constants(), point.capacity_mAh,
+                      point.extra_payload_kg);
+  } else {
+    // The state the certified leaf solve scores (model/flight_model.hpp), with its full-throttle
+    // thrust at the end-of-flight voltage.
+    const auto fp = flight_point<double>(problem.flight_leaf(point.leaf, props, problem.setup().limits),
+                                         point.capacity_mAh, point.extra_payload_kg);
+    if (!fp.ok) {
+      out.assign(objectives.size(), std::numeric_limits<double>::quiet_NaN());
+      return out;
+    }
+    props = fp.props;
+    s = fp.state;
+  }
   for (auto o : objectives) {
     const auto& d = pareto_objective_def(o);
     out.push_back(objective_value(d.design, props, s) * d.factor);
@@ -142,6 +158,14 @@ class Engine {
     }
     scale_.assign(m_, 0.0);
     continuous_ = !(formulation_.capacity_step_mAh > 0);
+    if (!pb.closed_form()) {
+      // The leaf curves are solved as the branch-and-bound solves its leaves (same local NLP and
+      // certified gap), so a curve and the front points on it agree.
+      const bnb::SolverOptions defaults;
+      leaf_options_.relative_tolerance = defaults.leaf_relative_gap;
+      leaf_nlp_ = nlp::make_solver(defaults.leaf_nlp);
+      leaf_options_.local = leaf_nlp_.get();
+    }
   }
 
   ~Engine() { (void)pb_.set_parameters(formulation_); }
@@ -297,7 +321,14 @@ class Engine {
       if (!std::isfinite(eps[j])) continue;
       if (!tighten(s.limits, pareto_objective_def(obj_[j]).constraint, from_min_form(obj_[j], eps[j]))) return out;
     }
-    const auto r = bnb::relaxed_solve(props, s, pb_.constants());
+    bnb::RelaxedSolution r;
+    if (pb_.closed_form()) {
+      r = bnb::relaxed_solve(props, s, pb_.constants());
+    } else {
+      bnb::LeafSolveStats st;
+      r = bnb::certified_leaf_solve(pb_.flight_leaf(leaf, props, s.limits), s, leaf_options_, &st);
+      if (!st.certified) ++uncertified_curve_solves_;
+    }
     if (!r.feasible) return out;
     out.y0 = to_min_form(obj_[0], r.objective * pareto_objective_def(obj_[0]).factor);
     out.point = bnb::DesignPoint{leaf, r.capacity_mAh, r.extra_payload_kg, r.objective};
@@ -328,6 +359,17 @@ class Engine {
     return out;
   }
   // Normalised hypervolume of the members (each objective over its range, reference 1.1).
+  // The front: members no other member dominates (within 1e-9 of each range).
+  std::vector<int> nondominated_members() const {
+    const auto idx = members();
+    std::vector<Vec> ys;
+    for (int i : idx) ys.push_back(pool_[static_cast<std::size_t>(i)].y);
+    Vec t(m_);
+    for (std::size_t j = 0; j < m_; ++j) t[j] = tol(j);
+    std::vector<int> keep;
+    for (auto k : nondominated(ys, t)) keep.push_back(idx[k]);
+    return keep;
+  }
   double normalised_hv(const std::vector<int>& idx) const {
     std::vector<Vec> pts;
     for (int i : idx) {
@@ -364,6 +406,10 @@ class Engine {
   std::vector<int> best_of_;            // per internal objective j >= 1: the front point best in j
   Vec best_value_;                      // per internal objective: its best value over every design (min-form)
   long unresolved_regions_ = 0;         // 3-D regions whose solve hit a limit
+  // Leaf solves under the data, motor and lipo models (bnb/leaf_solve.hpp).
+  std::unique_ptr<nlp::NlpSolver> leaf_nlp_;
+  bnb::LeafSolveOptions leaf_options_;
+  long uncertified_curve_solves_ = 0;
   // 2-D switch points, found by switches_2d: (left point, right point) -> switch.
   std::vector<std::pair<std::pair<int, int>, SwitchPoint>> found_switches_;
 };
@@ -492,7 +538,9 @@ void Engine::switches_2d(DesignFront&) {
   prepare_leaf_solves();
   std::set<std::pair<int, int>> done;
   for (int round = 0; round < 200 && !out_of_time(); ++round) {
-    auto front = members();
+    // Neighbours on the front finish() returns: a member another dominates (a solve within the
+    // branch-and-bound's or a leaf's certified gap) would key a switch to a point left out there.
+    auto front = nondominated_members();
     std::sort(front.begin(), front.end(), [&](int a, int b) {
       const auto &pa = pool_[static_cast<std::size_t>(a)], &pb = pool_[static_cast<std::size_t>(b)];
       return pa.y[1] != pb.y[1] ? pa.y[1] < pb.y[1] : pa.y[0] < pb.y[0];
@@ -586,9 +634,12 @@ void Engine::switches_2d(DesignFront&) {
       sw.jump = !(std::isfinite(va.y0) && std::isfinite(vb.y0)) || std::abs(va.y0 - vb.y0) > 1e-6 * scale_[0];
       for (std::size_t j = 0; j < m_; ++j) sw.before.push_back(from_min_form(obj_[j], pl.y[j]));
       for (std::size_t j = 0; j < m_; ++j) sw.after.push_back(from_min_form(obj_[j], pr.y[j]));
-      // Keyed by the two points beside it (they are now neighbours on the front).
-      found_switches_.push_back({{rl.index, rr.index}, sw});
-      done.insert({rl.index, rr.index});
+      // Keyed by the two points beside it (they are now neighbours on the front); when both
+      // full solves return one point (the two curves within the solver's gap of each other
+      // there), by the pair bisected.
+      const std::pair<int, int> key = rl.index != rr.index ? std::pair{rl.index, rr.index} : std::pair{li, ri};
+      found_switches_.push_back({key, sw});
+      done.insert(key);
       done.insert({li, ri});
       changed = true;
     }
@@ -820,14 +871,7 @@ void Engine::finish(DesignFront& out) {
   out.objectives = user_;
   out.optimised = obj_[0];
   out.continuous = continuous_;
-  // The front: members no other member dominates (within 1e-9 of each range).
-  const auto idx = members();
-  std::vector<Vec> ys;
-  for (int i : idx) ys.push_back(pool_[static_cast<std::size_t>(i)].y);
-  Vec t(m_);
-  for (std::size_t j = 0; j < m_; ++j) t[j] = tol(j);
-  std::vector<int> keep;
-  for (auto k : nondominated(ys, t)) keep.push_back(idx[k]);
+  std::vector<int> keep = nondominated_members();
   auto user_values = [&](const Vec& y) {
     std::vector<double> v(m_);
     for (std::size_t j = 0; j < m_; ++j) v[static_cast<std::size_t>(to_user_[j])] = from_min_form(obj_[j], y[j]);
@@ -884,6 +928,18 @@ void Engine::finish(DesignFront& out) {
     auto switch_between = [&](int a, int b) -> const SwitchPoint* {
       for (const auto& [key, sw] : found_switches_) {
         if (key.first == a && key.second == b) return &sw;
+      }
+      // A switch keyed to a point the front leaves out (weakly dominated within the tolerance:
+      // where the left curve is flat, the right one starts level with its end) belongs to the
+      // neighbours whose combinations it names and whose stretch holds it.
+      const Pt& pa = pool_[static_cast<std::size_t>(a)];
+      const Pt& pz = pool_[static_cast<std::size_t>(b)];
+      const std::string from = pb_.describe(pa.point.leaf), to = pb_.describe(pz.point.leaf);
+      for (const auto& [key, sw] : found_switches_) {
+        const double v = to_min_form(obj_[1], sw.value);
+        if (sw.from == from && sw.to == to && v >= pa.y[1] - sw.tolerance - tol(1) && v <= pz.y[1] + sw.tolerance + tol(1)) {
+          return &sw;
+        }
       }
       return nullptr;
     };
@@ -988,6 +1044,17 @@ void Engine::finish(DesignFront& out) {
     out.notes.push_back("the formulation's max-screening-score objective is replaced by each point's own; its "
                         "screening capacities make the reproduce overrides refused by the reader");
   }
+  if (!pb_.closed_form()) {
+    const auto& fm = pb_.flight_model();
+    out.notes.push_back(fmt::format(
+        "propulsion {}, battery {}: each leaf's continuous optimum (points, curves, the bisections of switch points) "
+        "is certified to a relative gap of {:g}, so two curves closer than that cannot be told apart",
+        propulsion_model_name(fm.propulsion), to_string(fm.battery), leaf_options_.relative_tolerance));
+    if (uncertified_curve_solves_ > 0) {
+      out.notes.push_back(fmt::format("{} leaf solves of the curves stopped short of their certificate",
+                                      uncertified_curve_solves_));
+    }
+  }
   if (unresolved_regions_ > 0) {
     out.notes.push_back(fmt::format("{} search regions were left unresolved: their solves hit a limit", unresolved_regions_));
   }
@@ -1037,13 +1104,15 @@ DesignFront design_front(bnb::Problem& problem, const std::vector<ParetoObjectiv
   if (options.reference && options.reference->size() != objectives.size()) {
     throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
   }
-  if (!problem.closed_form()) {
-    // The switch points' leaf curves and the objective values are evaluated by the thesis models'
-    // closed form (bnb::relaxed_solve, bnb::state_at); under other models they would disagree
-    // with the branch-and-bound's certified leaf solves, so such a front is refused, not approximated.
+  if (!problem.closed_form() &&
+      std::find(objectives.begin(), objectives.end(), ParetoObjective::kPayload) != objectives.end()) {
+    // Measured: the shipped catalogue's payload/mass front takes minutes under the data
+    // propulsion (max-payload leaves are two-variable certified solves, and the slack tests'
+    // tightened epsilons leave them slivers to certify), against 0.02 s under the thesis models.
     throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
-                      "Pareto fronts need the thesis propulsion and battery models for now (the formulation "
-                      "chooses others)");
+                      "a payload front under the data or motor propulsion or the lipo battery is not supported yet "
+                      "(its leaf solves are too slow to certify); use --set physics.propulsion=thesis "
+                      "--set design.batteries.model=thesis, or hold payload by design.constraints.min_payload_g");
   }
   Engine engine(problem, objectives, options);
   return engine.run();

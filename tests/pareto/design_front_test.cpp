@@ -34,6 +34,21 @@ std::vector<Leaf> all_leaves(const Problem& pb) {
   return out;
 }
 
+// The design's properties and state at a capacity and extra payload under the problem's models
+// (the thesis's closed form, or flight_point); false when the pack cannot fly it.
+bool state_of(const Problem& pb, const Leaf& leaf, DesignProperties<double>& props, const bnb::SolveSetup& setup,
+              double cap, double extra, DesignState<double>& s) {
+  if (pb.closed_form()) {
+    s = bnb::state_at(props, setup, pb.constants(), cap, extra);
+    return true;
+  }
+  const auto fp = flight_point<double>(pb.flight_leaf(leaf, props, pb.parameters().limits), cap, extra);
+  if (!fp.ok) return false;
+  props = fp.props;
+  s = fp.state;
+  return true;
+}
+
 struct Enumerated {
   std::vector<Vec> y;  // min-form, objectives' order
   std::vector<bnb::DesignPoint> points;
@@ -67,7 +82,10 @@ Enumerated enumerate_front(const Problem& pb, const std::vector<ParetoObjective>
     }
     for (double cap : caps) {
       for (double extra : extras) {
-        const auto s = bnb::state_at(props, setup, pb.constants(), cap, extra);
+        DesignProperties<double> props_at = props;
+        DesignState<double> s;
+        if (!state_of(pb, leaf, props_at, setup, cap, extra, s)) continue;
+        const auto& props = props_at;
         bool ok = true;
         for (const auto& d : constraint_table()) {
           if (!prm.limits.on(d.id) || d.id == Constraint::kCellVoltage || !applies(d.id, props)) continue;
@@ -153,6 +171,7 @@ struct Case {
   std::uint64_t seed;
   std::vector<ParetoObjective> objectives;
   bool stepped;
+  const bnb::testing::ModelChoice* models = nullptr;  // null: the thesis's
 };
 
 std::vector<Case> cases() {
@@ -169,8 +188,25 @@ std::vector<Case> cases() {
   return out;
 }
 
-RandomInstance small_instance(std::uint64_t seed, bool stepped) {
+// Under the data and motor propulsion with the lipo battery (issue 12): leaves are certified
+// solves, not the closed form.
+std::vector<Case> model_cases() {
+  using P = ParetoObjective;
+  const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime}, {P::kFlightTime, P::kCost},
+                                           {P::kMass, P::kThrustMargin}, {P::kEmptyMass, P::kFlightTime}};
+  std::vector<Case> out;
+  for (std::uint64_t s = 201; s <= 216; ++s) {
+    out.push_back({s, two[s % two.size()], s % 4 == 1, &bnb::testing::kModelChoices[s % 2 == 0 ? 1 : 2]});
+  }
+  for (std::uint64_t s = 217; s <= 224; ++s) {
+    out.push_back({s, {P::kMass, P::kFlightTime, P::kCost}, true, &bnb::testing::kModelChoices[s % 2 == 0 ? 1 : 2]});
+  }
+  return out;
+}
+
+RandomInstance small_instance(std::uint64_t seed, bool stepped, const bnb::testing::ModelChoice* models) {
   RandomInstance inst = random_instance(seed, 3, 2);
+  if (models) inst = bnb::testing::with_models(inst, *models);
   // Small enough to enumerate on a fine grid in a few milliseconds.
   inst.spec.payload.devices = {inst.spec.payload.devices.front()};
   if (inst.spec.rotors.size() > 2) inst.spec.rotors.resize(2);
@@ -187,7 +223,7 @@ struct Tally {
 // One case against enumeration (a fatal failure returns early; the caller stops the group).
 void check_case(const Case& c, Tally& t) {
   {
-    const RandomInstance inst = small_instance(c.seed, c.stepped);
+    const RandomInstance inst = small_instance(c.seed, c.stepped, c.models);
     auto built = bnb::testing::build_problem(inst);
     ASSERT_TRUE(built) << built.error().to_string();
     Problem pb = std::move(*built);
@@ -196,7 +232,7 @@ void check_case(const Case& c, Tally& t) {
     const DesignParameters formulation = pb.parameters();
     FrontOptions o;
     const bool surface = c.objectives.size() == 3 && !c.stepped;  // sampled, not exact: fewer points
-    o.max_points = surface ? 100 : c.objectives.size() == 3 ? 400 : 120;
+    o.max_points = surface ? 100 : c.objectives.size() == 3 ? 400 : c.models ? 400 : 120;
     o.hv_tolerance = c.objectives.size() == 3 ? (surface ? 1e-4 : 1e-9) : 1e-5;
     o.switch_tolerance = 1e-7;
     const DesignFront f = design_front(pb, c.objectives, o);
@@ -220,6 +256,19 @@ void check_case(const Case& c, Tally& t) {
     for (std::size_t j = 0; j < m; ++j) tol[j] = 1e-6 * std::max(hi[j] - lo[j], 1e-6 * std::max(1.0, std::abs(hi[j])));
     Vec strict(m);  // rounding only: a point just past a jump of the front is a point of it
     for (std::size_t j = 0; j < m; ++j) strict[j] = 1e-6 * tol[j];
+    const std::size_t opt = static_cast<std::size_t>(
+        std::find(c.objectives.begin(), c.objectives.end(), f.optimised) - c.objectives.begin());
+    std::vector<std::size_t> held_all;
+    for (std::size_t j = 0; j < m; ++j) {
+      if (j != opt) held_all.push_back(j);
+    }
+    if (c.models) {
+      // Certified leaf solves: each optimum to a relative gap of 1e-4 (bnb::SolverOptions) in the
+      // optimised objective; the held ones are constraints, exact.
+      const double gap = 1e-4 * std::max(std::abs(lo[opt]), std::abs(hi[opt]));
+      tol[opt] = std::max(tol[opt], gap);
+      strict[opt] = gap;
+    }
     std::vector<Vec> ours;
     for (const auto& p : f.points) {
       Vec y;
@@ -241,7 +290,14 @@ void check_case(const Case& c, Tally& t) {
       const auto v = objective_values(pb, p.design.point, c.objectives);
       for (std::size_t j = 0; j < m; ++j) EXPECT_NEAR(v[j], p.values[j], 1e-9 * std::max(1.0, std::abs(v[j])));
       for (std::size_t k = 0; k < brute.y.size(); ++k) {
-        ASSERT_FALSE(dominates(brute.y[k], ours[i], strict))
+        // Under the certified models: better by more than the gap in the optimised objective,
+        // and as good in the held ones (they are constraints, exact).
+        const bool beaten =
+            c.models ? brute.y[k][opt] < ours[i][opt] - strict[opt] &&
+                           std::all_of(held_all.begin(), held_all.end(),
+                                       [&](std::size_t j) { return brute.y[k][j] <= ours[i][j] + 1e-6 * tol[j]; })
+                     : dominates(brute.y[k], ours[i], strict);
+        ASSERT_FALSE(beaten)
             << label << ": enumerated design " << pb.describe(brute.points[k].leaf) << " at "
             << brute.points[k].capacity_mAh << " mAh (" << fmt::format("{}", fmt::join(brute.y[k], ", "))
             << ") dominates point " << i << " " << p.design.label << " at " << p.design.capacity_mAh << " mAh ("
@@ -259,8 +315,6 @@ void check_case(const Case& c, Tally& t) {
 
     // Every enumerated front point is weakly dominated by ours: by a point, or (two objectives,
     // continuous capacity) by the segment whose range holds it.
-    const std::size_t opt = static_cast<std::size_t>(
-        std::find(c.objectives.begin(), c.objectives.end(), f.optimised) - c.objectives.begin());
     const std::size_t held = 1 - std::min<std::size_t>(opt, 1);
     if (m == 3 && f.continuous) {
       // A continuous three-objective front is a surface, sampled (not exact): ours (optima only)
@@ -300,12 +354,19 @@ void check_case(const Case& c, Tally& t) {
     if (m == 2 && f.continuous) {
       const auto leaves = all_leaves(pb);
       for (const auto& s : f.switches) {
-        const double d = 2 * s.tolerance + 1e-9 * std::max(1.0, std::abs(s.value));
+        // Under the certified models two curves within the leaf gap cannot be told apart, so the
+        // sides are looked at further out, up to 1e-3 of the held objective's range.
+        const double d0 = 2 * s.tolerance + 1e-9 * std::max(1.0, std::abs(s.value));
         std::set<std::string> sides;
-        for (double x : {s.value - d, s.value + d}) {
-          double v = 0;
-          const Leaf w = enumerated_winner(pb, formulation, f.optimised, s.objective, leaves, x, &v);
-          if (std::isfinite(v)) sides.insert(pb.describe(w));
+        for (double d : {d0, 1e-5 * (hi[held] - lo[held]), 1e-4 * (hi[held] - lo[held]), 1e-3 * (hi[held] - lo[held])}) {
+          if (d < d0) continue;
+          sides.clear();
+          for (double x : {s.value - d, s.value + d}) {
+            double v = 0;
+            const Leaf w = enumerated_winner(pb, formulation, f.optimised, s.objective, leaves, x, &v);
+            if (std::isfinite(v)) sides.insert(pb.describe(w));
+          }
+          if (!c.models || (sides.count(s.from) && sides.count(s.to))) break;
         }
         EXPECT_TRUE(sides.count(s.from) && sides.count(s.to))
             << label << ": switch at " << s.value << " from " << s.from << " to " << s.to;
@@ -314,7 +375,7 @@ void check_case(const Case& c, Tally& t) {
       // And every change of enumeration's winner on a grid across the front is one of ours.
       double e_lo = 1e300, e_hi = -1e300;
       for (const auto& p : f.points) e_lo = std::min(e_lo, p.values[held]), e_hi = std::max(e_hi, p.values[held]);
-      const int grid = 150;
+      const int grid = c.models ? 40 : 150;
       std::string prev;
       double prev_x = 0;
       for (int i = 0; i <= grid; ++i) {
@@ -370,6 +431,29 @@ TEST_P(DesignFrontGroup, AgreesWithEnumeration) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, DesignFrontGroup, ::testing::Range<std::size_t>(0, (cases().size() + kGroup - 1) / kGroup));
+
+// One test per model (data+lipo, motor+lipo), so that ctest -j runs them side by side.
+class DesignFrontModels : public ::testing::TestWithParam<int> {};
+
+TEST_P(DesignFrontModels, AgreesWithEnumerationUnderTheDataAndMotorModels) {
+  const auto* models = &bnb::testing::kModelChoices[GetParam()];
+  Tally t;
+  int two_d_continuous = 0;
+  for (const auto& c : model_cases()) {
+    if (c.models != models) continue;
+    SCOPED_TRACE(fmt::format("seed {} {}", c.seed, c.models->name));
+    check_case(c, t);
+    if (c.objectives.size() == 2 && !c.stepped) ++two_d_continuous;
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  EXPECT_GE(t.fronts, 6) << "most random instances have a front";
+  EXPECT_GT(t.segments_seen, 0);
+  EXPECT_GE(t.switches_checked, 1) << "switch points are exercised";
+  EXPECT_GE(t.three_d, 1);
+  EXPECT_GE(two_d_continuous, 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(DataAndMotor, DesignFrontModels, ::testing::Values(1, 2));
 
 }  // namespace
 }  // namespace heliodrone::pareto

@@ -3,6 +3,7 @@
 // `design` and its overrides gives the same design, an infeasible region ends the front and says
 // where, bad objectives are refused, the coupled front holds the joint search's optima, and the
 // output files are written whole.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -140,19 +141,66 @@ TEST(ParetoJob, BadObjectivesAreRefusedWithTheValidNames) {
   EXPECT_FALSE(r->call.ok);
 }
 
-// The front's curves are the thesis models' closed form: under the data propulsion or the lipo
-// battery (issue 12) a front is refused, as bad input, rather than computed on the wrong physics.
-TEST(ParetoJob, AFrontUnderOtherPhysicsThanTheThesisIsRefused) {
-  for (const Override& model : {Override{"physics.propulsion", "\"data\""}, Override{"design.batteries.model", "\"lipo\""}}) {
-    auto over = kFront;
-    over.push_back(model);
-    ParetoJobOptions o;
-    o.objectives = "mass,flight-time";
-    auto r = run_pareto(k40, over, o);
-    ASSERT_FALSE(r) << model.path;
-    EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput) << model.path;
-    EXPECT_NE(r.error().message.find("thesis"), std::string::npos) << r.error().message;
+// Under the data propulsion with the lipo battery (issue 12, the default for new formulations):
+// the front's points are the certified leaf solves the design job flies, its ends the
+// single-objective optima, each point re-runs with `design`, and the header says what the leaf
+// gap means. A payload front is refused there (too slow to certify, for now).
+TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
+  auto over = kFront;
+  over.push_back({"physics.propulsion", "\"data\""});
+  over.push_back({"design.batteries.model", "\"lipo\""});
+  ParetoJobOptions o;
+  o.objectives = "mass,flight-time";
+  o.front.max_points = 30;
+  auto r = run_pareto(k40, over, o);
+  ASSERT_TRUE(r) << r.error().to_string();
+  ASSERT_TRUE(r->call.ok) << r->call.message;
+  ASSERT_EQ(r->status(), pareto::FrontStatus::kFront) << r->design.message;
+  const auto& f = r->design;
+  ASSERT_GE(f.points.size(), 20u);
+  auto single = [&](const std::vector<Override>& extra) {
+    auto all = over;
+    all.insert(all.end(), extra.begin(), extra.end());
+    DesignJobOptions d;
+    d.nlp = "none";
+    d.explain = false;
+    auto x = run_design(k40, all, d);
+    if (!x || !x->has_design()) throw std::runtime_error("no design");
+    return x->summary.objective;
+  };
+  // The lightest drone for 10 min, and the longest flight, as the design job finds them.
+  EXPECT_NEAR(f.points.front().values[0], 1000 * single({{"design.objective", "\"min-mass\""}}), 1e-6);
+  EXPECT_NEAR(f.points.front().values[1], 10.0, 1e-6);
+  const double longest = single({{"design.objective", "\"max-flight-time\""}});
+  EXPECT_NEAR(f.points.back().values[1], longest, 1e-4 * longest);
+  // Shorter than under the thesis models (the data tables and the lipo pack are less optimistic).
+  EXPECT_LT(longest, shipped_front().design.points.back().values[1] - 5.0);
+  for (std::size_t i = 1; i < f.points.size(); ++i) EXPECT_LT(f.points[i - 1].values[1], f.points[i].values[1]);
+  ASSERT_GE(f.segments.size(), 2u);
+  ASSERT_EQ(f.switches.size(), f.segments.size() - 1);
+  for (std::size_t i = 0; i < f.switches.size(); ++i) {
+    EXPECT_EQ(f.switches[i].from, f.segments[i].combination);
+    EXPECT_EQ(f.switches[i].to, f.segments[i + 1].combination);
   }
+  EXPECT_TRUE(std::any_of(f.notes.begin(), f.notes.end(),
+                          [](const std::string& n) { return n.find("certified to a relative gap") != std::string::npos; }));
+  for (std::size_t i = 0; i < f.points.size(); i += 6) {
+    const auto& p = f.points[i];
+    auto again = over;
+    for (const auto& [k, v] : p.reproduce) again.push_back({k, v});
+    DesignJobOptions d;
+    d.nlp = "none";
+    d.explain = false;
+    auto x = run_design(k40, again, d);
+    ASSERT_TRUE(x && x->has_design()) << "point " << i;
+    EXPECT_EQ(x->summary.design->label, p.design.label) << "point " << i;
+    EXPECT_NEAR(x->summary.design->capacity_mAh, p.design.capacity_mAh, 1e-4 * p.design.capacity_mAh) << "point " << i;
+  }
+  o.objectives = "payload,mass";
+  auto payload = run_pareto(k40, over, o);
+  ASSERT_FALSE(payload);
+  EXPECT_EQ(payload.error().code, ErrorCode::kInvalidInput);
+  EXPECT_NE(payload.error().message.find("payload front"), std::string::npos) << payload.error().message;
 }
 
 TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
