@@ -730,10 +730,14 @@ bool Problem::leaf_properties(const Leaf& leaf, DesignProperties<double>& out) c
 
 SolveSetup Problem::leaf_setup(const Leaf& leaf) const {
   SolveSetup s = setup_;
+  set_leaf_capacities(leaf, s);
+  return s;
+}
+
+void Problem::set_leaf_capacities(const Leaf& leaf, SolveSetup& s) const {
   const FamilyItem& fam = families_[static_cast<std::size_t>(leaf[kFamilies])];
   s.capacity_min_mAh = fam.capacity_min_mAh;
   s.capacity_max_mAh = fam.capacity_max_mAh;
-  return s;
 }
 
 FlightLeaf Problem::flight_leaf(const Leaf& leaf, const DesignProperties<double>& props,

@@ -171,6 +171,9 @@ class Problem {
   bool leaf_properties(const Leaf& leaf, DesignProperties<double>& out) const;
   // Capacity range of a leaf (the bounds, narrowed to its family's packs unless extrapolating).
   SolveSetup leaf_setup(const Leaf& leaf) const;
+  // The same in place: `setup` (a copy of setup()) gets the leaf's capacity range. Hot loops use
+  // it to avoid copying the limits (their source positions hold strings) once per leaf.
+  void set_leaf_capacities(const Leaf& leaf, SolveSetup& setup) const;
   // The leaf's continuous problem under the problem's models (model/flight_model.hpp), from its
   // exact properties `props` (leaf_properties) and `limits` (for the 2:1 point).
   FlightLeaf flight_leaf(const Leaf& leaf, const DesignProperties<double>& props, const ConstraintLimits& limits) const;

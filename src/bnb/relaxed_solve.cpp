@@ -53,10 +53,28 @@ Interval feasible_capacities(const Reduced& r, double a) {
     const double s_peak = 2.0 * gamma / (3.0 * r.b);
     if (gamma * s_peak * s_peak / 3.0 - a < 0) return {1, 0};
     auto phi = [&](double s) { return gamma * s * s - r.b * s * s * s - a; };
+    auto dphi = [&](double s) { return 2.0 * gamma * s - 3.0 * r.b * s * s; };
+    // The root of phi in [lo, hi] (phi monotone there), on the side where phi >= 0: Newton's
+    // steps kept inside the bracket (bisection when one leaves it), about 6 evaluations where
+    // bisection to the same 1e-15 took 50; the bracket is kept so the answer is never infeasible.
     auto bisect = [&](double lo, double hi, bool rising) {
+      double x = 0.5 * (lo + hi);
       for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++i) {
-        const double mid = 0.5 * (lo + hi);
-        if ((phi(mid) >= 0) == rising) hi = mid; else lo = mid;
+        const double f = phi(x);
+        if ((f >= 0) == rising) hi = x; else lo = x;
+        const double d = dphi(x);
+        double next = d != 0 ? x - f / d : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (std::abs(next - x) <= 0.25e-15 * std::max(1.0, hi)) {
+          // Converged: close the bracket around the root with two probes a tolerance apart.
+          const double t = 1e-15 * std::max(1.0, hi);
+          for (double probe : {next - t, next + t}) {
+            if (probe <= lo || probe >= hi) continue;
+            if ((phi(probe) >= 0) == rising) hi = probe; else lo = probe;
+          }
+          break;
+        }
+        x = next;
       }
       return rising ? hi : lo;  // the side where phi >= 0
     };

@@ -165,6 +165,7 @@ class Search {
   void verify_leaf_with_nlp(const DesignProperties<double>& props, const SolveSetup& setup, double exact_objective);
 
   const Problem& pb_;
+  std::optional<SolveSetup> leaf_setup_;  // the problem's setup, with the current leaf's capacities
   const SolverOptions& opt_;
   Summary& sum_;
   Clock::time_point start_;
@@ -187,7 +188,9 @@ class Search {
 void Search::consider_leaf(const Leaf& leaf) {
   DesignProperties<double> props;
   if (!pb_.leaf_properties(leaf, props)) return;  // incompatible cell counts: no solve needed
-  const SolveSetup setup = pb_.leaf_setup(leaf);
+  if (!leaf_setup_) leaf_setup_ = pb_.setup();
+  pb_.set_leaf_capacities(leaf, *leaf_setup_);
+  const SolveSetup& setup = *leaf_setup_;
   RelaxedSolution r;
   if (pb_.closed_form()) {
     r = relaxed_solve(props, setup, pb_.constants());
