@@ -86,7 +86,7 @@ class LeafSearch {
     bool any = false;
     double feasible_x = 0, bound_x = 0;
   };
-  PayloadRange largest_payload(double ca, double cb);
+  PayloadRange largest_payload(double ca, double cb, double known_ok = -1);
   double bound_of(double ua, double ub);
   void candidate(double cap);
   void offer(double score, double value, double cap, double x) {
@@ -112,10 +112,10 @@ class LeafSearch {
   double inc_score_ = kNone, inc_value_ = 0, inc_cap_ = 0, inc_x_ = 0;
 };
 
-LeafSearch::PayloadRange LeafSearch::largest_payload(double ca, double cb) {
+LeafSearch::PayloadRange LeafSearch::largest_payload(double ca, double cb, double known_ok) {
   PayloadRange r;
   auto ok = [&](double x) { return meets_all(optimistic(ca, cb, x, x_hi_), setup_.limits); };
-  if (!ok(x_lo_)) return r;
+  if (!(known_ok >= x_lo_) && !ok(x_lo_)) return r;
   r.any = true;
   if (ok(x_hi_)) {
     r.feasible_x = r.bound_x = x_hi_;
@@ -125,7 +125,18 @@ LeafSearch::PayloadRange LeafSearch::largest_payload(double ca, double cb) {
   // gap at x_hi would be wider than tolerance() at the incumbent: never certified).
   const double dev = leaf_.props.device_payload_kg;
   const double tol = 0.25 * std::max(opt_.absolute_tolerance, opt_.relative_tolerance * std::max(std::abs(dev + x_lo_), 1e-12));
-  double lo = x_lo_, hi = x_hi_;
+  double lo = std::max(x_lo_, known_ok), hi = x_hi_;
+  if (known_ok >= x_lo_) {
+    // Galloping up from a payload known to pass: near the incumbent the bound is a few
+    // tolerances above it, found in a few steps instead of a bisection of the whole range.
+    for (double step = tol; lo + step < hi; step *= 4) {
+      if (!ok(lo + step)) {
+        hi = lo + step;
+        break;
+      }
+      lo += step;
+    }
+  }
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     const double mid = 0.5 * (lo + hi);
     (ok(mid) ? lo : hi) = mid;
@@ -140,7 +151,19 @@ double LeafSearch::bound_of(double ua, double ub) {
   ++intervals_;
   const double ca = capacity(ua), cb = capacity(ub);
   if (payload_) {
-    const auto r = largest_payload(ca, cb);
+    // An interval matters only if it can beat the incumbent by the tolerance: one optimistic
+    // state at that payload decides most of them (the bisection for the bound's value is for
+    // those that can, starting from there).
+    double known_ok = -1;
+    if (have_inc_) {
+      const double needed = inc_value_ + tolerance() - leaf_.props.device_payload_kg;
+      if (needed > x_hi_) return kNone;
+      if (needed > x_lo_) {
+        if (!meets_all(optimistic(ca, cb, needed, x_hi_), setup_.limits)) return kNone;
+        known_ok = needed;
+      }
+    }
+    const auto r = largest_payload(ca, cb, known_ok);
     return r.any ? to_score(setup_.objective, leaf_.props.device_payload_kg + r.bound_x) : kNone;
   }
   const auto pt = optimistic(ca, cb, 0.0, 0.0);
@@ -150,7 +173,17 @@ double LeafSearch::bound_of(double ua, double ub) {
 
 void LeafSearch::candidate(double cap) {
   if (payload_) {
-    const auto r = largest_payload(cap, cap);
+    // Only a payload above the incumbent's can improve it (the same test as bound_of's).
+    double known_ok = -1;
+    if (have_inc_) {
+      const double needed = inc_value_ - leaf_.props.device_payload_kg;
+      if (needed > x_hi_) return;
+      if (needed > x_lo_) {
+        if (!meets_all(optimistic(cap, cap, needed, x_hi_), setup_.limits)) return;
+        known_ok = needed;
+      }
+    }
+    const auto r = largest_payload(cap, cap, known_ok);
     if (!r.any) return;
     const auto pt = point(cap, r.feasible_x);
     if (!meets_all(pt, setup_.limits)) return;  // only the payload floor can fail here
