@@ -5,6 +5,13 @@
 
 namespace heliodrone::bnb {
 
+FlightLeafNlp::FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, double cap_lo_mAh, double cap_hi_mAh,
+                             const Scales& scales)
+    : FlightLeafNlp(leaf, setup, cap_lo_mAh, cap_hi_mAh) {
+  objective_scale_ = scales.objective;
+  scales_ = scales.rows;
+}
+
 FlightLeafNlp::FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, double cap_lo_mAh, double cap_hi_mAh)
     : leaf_(leaf), setup_(setup) {
   with_payload_ = setup.objective == DesignObjective::kMaxPayload;

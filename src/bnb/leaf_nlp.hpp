@@ -24,6 +24,18 @@ class FlightLeafNlp final : public nlp::NlpProblem {
  public:
   // Capacity in [cap_lo_mAh, cap_hi_mAh]; the payload bounds are the setup's (max-payload).
   FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, double cap_lo_mAh, double cap_hi_mAh);
+  // The positive constants that make the objective and the rows O(1) (from the middle of the
+  // capacity range). A sensitivity study builds the problem at perturbed parameters with the
+  // unperturbed problem's scales, so parameter derivatives are not mixed with scale changes.
+  struct Scales {
+    double objective = 1;
+    ConstraintScales rows;
+  };
+  FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, double cap_lo_mAh, double cap_hi_mAh,
+                const Scales& scales);
+  Scales scales() const { return {objective_scale_, scales_}; }
+  // The constraint behind row i.
+  Constraint row_constraint(int i) const { return rows_[static_cast<std::size_t>(i)]; }
 
   int num_variables() const override { return with_payload_ ? 2 : 1; }
   int num_constraints() const override { return static_cast<int>(rows_.size()); }

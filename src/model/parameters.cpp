@@ -61,6 +61,20 @@ const Scalar kScalars[] = {
     {"physics.depth_of_discharge", "", Range::left_open(0, 1), "usable share of capacity",
      HD_REF(p.physics.depth_of_discharge)},
     {"physics.recharge_rate_c", "C", Range::left_open(0, 20), "recharge rate", HD_REF(p.physics.recharge_rate_c)},
+    // The flight models' settings that the built items do not depend on (issue 12): refresh()
+    // re-derives the packs, extra power and full-throttle thrusts from them. The propulsion kind,
+    // physics.esc_efficiency and physics.bench_air_density_kg_m3 are not here: the motor model
+    // is fitted with them (Problem::build_models), so they need a new build.
+    {"design.avionics_w", "W", Range::closed(0, 1e5), "avionics power at the battery, all flight",
+     HD_REF(p.flight.avionics_w)},
+    {"design.payload.electronics_w", "W", Range::closed(0, 1e5), "what the payload draws from the battery",
+     HD_REF(p.flight.payload_electronics_w)},
+    {"design.batteries.cell_resistance_ohm", "ohm", Range::closed(0, 1), "lipo: internal resistance of one cell",
+     HD_REF(p.flight.cell_resistance_ohm)},
+    {"design.batteries.cutoff_cell_voltage_v", "V", Range{0, 4.17, false, true},
+     "lipo: loaded cell voltage that ends a flight", HD_REF(p.flight.cutoff_cell_voltage_v)},
+    {"physics.max_duty", "", Range::left_open(0, 1), "motor model: share of the pack voltage at full throttle",
+     HD_REF(p.flight.max_duty)},
     {"prices.motor_usd_per_g", "USD/g", Range::non_negative(), "motor without a price, by mass",
      HD_REF(p.prices.motor_usd_per_g)},
     {"prices.motor_usd", "USD", Range::non_negative(), "motor of unknown mass", HD_REF(p.prices.motor_usd)},

@@ -6,6 +6,10 @@
 // problem's structure: the catalogue items in each domain (filters, pairing, families, rotor and
 // device counts), which need a new build.
 //
+// The flight models' numeric settings (avionics and payload electronics watts, the lipo cells'
+// resistance and cut-off, the motor model's duty) are parameters; the propulsion kind, the ESC
+// efficiency and the bench air density are structure (the motor model is fitted with them).
+//
 // Each parameter is named by its formulation key path ("design.payload.water_g",
 // "physics.air_density_kg_m3", "design.constraints.thrust_to_weight"), so a batch study, a
 // Pareto sweep or a sensitivity study names what it varies the way the formulation states it.

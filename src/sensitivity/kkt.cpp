@@ -58,8 +58,11 @@ Point evaluate(const ParametricNlp& pp, std::span<const double> p, std::span<con
 }
 
 // The Hessian of the Lagrangian (sigma = 1, multipliers `lambda`), full and symmetric.
+// Without an NLP Hessian, `forward` and `backward` (when given) receive the one-sided
+// differences whose mean is h.
 bool lagrangian_hessian(const ParametricNlp& pp, std::span<const double> p, std::span<const double> x,
-                        std::span<const double> lambda, MatrixXd& h) {
+                        std::span<const double> lambda, MatrixXd& h, MatrixXd* forward = nullptr,
+                        MatrixXd* backward = nullptr) {
   auto problem = pp.at(p);
   if (!problem) return false;
   const int n = problem->num_variables(), m = problem->num_constraints();
@@ -84,6 +87,10 @@ bool lagrangian_hessian(const ParametricNlp& pp, std::span<const double> p, std:
     }
     return true;
   };
+  VectorXd centre;
+  if ((forward || backward) && !grad_l(std::vector<double>(x.begin(), x.end()), centre)) return false;
+  if (forward) *forward = MatrixXd::Zero(n, n);
+  if (backward) *backward = MatrixXd::Zero(n, n);
   for (int j = 0; j < n; ++j) {
     const double step = 1e-6 * std::max(1.0, std::abs(x[j]));
     std::vector<double> up(x.begin(), x.end()), down(x.begin(), x.end());
@@ -92,9 +99,70 @@ bool lagrangian_hessian(const ParametricNlp& pp, std::span<const double> p, std:
     VectorXd a, b;
     if (!grad_l(up, a) || !grad_l(down, b)) return false;
     h.col(j) = (a - b) / (2 * step);
+    if (forward) forward->col(j) = (a - centre) / step;
+    if (backward) backward->col(j) = (centre - b) / step;
   }
   h = 0.5 * (h + h.transpose());
+  if (forward) *forward = 0.5 * (*forward + forward->transpose());
+  if (backward) *backward = 0.5 * (*backward + backward->transpose());
   return h.allFinite();
+}
+
+// A C1 problem's derivatives against those from one-sided differences (the Hessian from either
+// side of x, the parameter partials from [p + h, p + 2h] and [p - 2h, p - h]; all four
+// pairings): a parameter whose dx/dp or df/dp moves by more than 1 % (the smooth case moves
+// them by the steps' truncation, about 1e-4) has a node of the problem's second derivatives
+// within two difference steps, and is reported without a two-sided derivative.
+void one_sided_check(KktSensitivity& out, std::span<const double> x, double f0, const MatrixXd& h_forward,
+                     const MatrixXd& h_backward, const MatrixXd& a, const VectorXd& mu, const MatrixXd& side_plus,
+                     const MatrixXd& side_minus, const MatrixXd& dx, const ParametricNlp& pp) {
+  const int n = static_cast<int>(x.size());
+  const int na = static_cast<int>(a.rows());
+  const int np = out.parameters;
+  const int size = n + na;
+  for (int k = 0; k < np; ++k) {
+    if (!out.parameter_ok[static_cast<std::size_t>(k)] || !side_plus.col(k).allFinite() ||
+        !side_minus.col(k).allFinite()) {
+      continue;
+    }
+    // Floor: 1e-3 of x (of f) over the parameter's scale (the steps are 1e-4 of the scale), above
+    // the one-sided differences' truncation where a derivative is near 0.
+    const double scale = 1e4 * pp.parameter_step(k);
+    const double df_c = out.df_dp[static_cast<std::size_t>(k)];
+    double worst = 0;  // relative excess over the tolerance, > 1: differs
+    for (const MatrixXd* hs : {&h_forward, &h_backward}) {
+      MatrixXd kk = MatrixXd::Zero(size, size);
+      kk.topLeftCorner(n, n) = *hs;
+      kk.topRightCorner(n, na) = a.transpose();
+      kk.bottomLeftCorner(na, n) = a;
+      Eigen::FullPivLU<MatrixXd> lu(kk);
+      if (!lu.isInvertible()) {
+        worst = 2;
+        continue;
+      }
+      for (const MatrixXd* side : {&side_plus, &side_minus}) {
+        VectorXd rhs(size);
+        rhs.head(n) = -side->col(k).segment(1, n);
+        rhs.tail(na) = -side->col(k).segment(1 + n, na);
+        const VectorXd sol = lu.solve(rhs);
+        for (int j = 0; j < n; ++j) {
+          const double c = out.dx_dp[static_cast<std::size_t>(j) * np + k];
+          const double tol = 1e-2 * std::abs(c) + 1e-3 * std::max(1.0, std::abs(x[j])) / scale;
+          worst = std::max(worst, std::abs(sol(j) - c) / tol);
+        }
+        const double df = (*side)(0, k) + mu.dot(side->col(k).segment(1 + n, na));
+        const double tol = 1e-2 * std::abs(df_c) + 1e-3 * std::max(1.0, std::abs(f0)) / scale;
+        worst = std::max(worst, std::abs(df - df_c) / tol);
+      }
+    }
+    (void)dx;
+    if (worst > 1) {
+      out.parameter_note[static_cast<std::size_t>(k)] =
+          "the one-sided derivatives differ (the continuous problem is only once differentiable here: a node of a "
+          "measured table's interpolant, or the battery's stop changing between the depth of discharge and the "
+          "cut-off, lies at this point)";
+    }
+  }
 }
 
 std::string join(const std::vector<std::string>& parts) {
@@ -208,8 +276,9 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
                   "changes at this point");
   }
 
-  MatrixXd h;
-  if (!lagrangian_hessian(pp, p0, x, lambda_active, h)) {
+  MatrixXd h, h_forward, h_backward;
+  const bool c1 = !pp.twice_differentiable();
+  if (!lagrangian_hessian(pp, p0, x, lambda_active, h, c1 ? &h_forward : nullptr, c1 ? &h_backward : nullptr)) {
     v.why = "the Hessian of the Lagrangian cannot be evaluated at the solution";
     return out;
   }
@@ -310,6 +379,10 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
   // Partial derivatives in p at the fixed x: f, grad_x L, c_A and q, by central differences
   // (one-sided, second order, at the edge of a parameter's range).
   out.parameter_ok.assign(static_cast<std::size_t>(np), false);
+  out.parameter_note.assign(static_cast<std::size_t>(np), "");
+  // C1 problems: the one-sided parameter partials (forward, backward; NaN when one-sided
+  // second-order differences were used at a range edge).
+  MatrixXd side_plus = MatrixXd::Constant(1 + n + na + nq, np, kNaN), side_minus = side_plus;
   out.f_p.assign(static_cast<std::size_t>(np), kNaN);
   out.c_p.assign(static_cast<std::size_t>(na) * np, kNaN);
   MatrixXd lxp = MatrixXd::Zero(n, np), cp = MatrixXd::Zero(na, np), qp = MatrixXd::Zero(nq, np);
@@ -351,6 +424,12 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
     VectorXd plus, minus, plus2, minus2, d;
     if (at_offset(hk, plus) && at_offset(-hk, minus)) {
       d = (plus - minus) / (2 * hk);
+      // C1: differences on each side that leave p0 out (a problem at p0 need not be exactly the
+      // one its parameterisation gives there: an ISA density next to the customary 1.225).
+      if (c1 && at_offset(2 * hk, plus2) && at_offset(-2 * hk, minus2)) {
+        side_plus.col(k) = (plus2 - plus) / hk;
+        side_minus.col(k) = (minus - minus2) / hk;
+      }
     } else if (at_offset(hk, plus) && at_offset(2 * hk, plus2)) {
       d = (-3 * s0 + 4 * plus - plus2) / (2 * hk);
     } else if (at_offset(-hk, minus) && at_offset(-2 * hk, minus2)) {
@@ -445,6 +524,7 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
       for (int r = 0; r < nq; ++r) out.dq_dp[static_cast<std::size_t>(r) * np + k] = dq(r);
     }
   }
+  if (c1) one_sided_check(out, x, base.f, h_forward, h_backward, a, mu, side_plus, side_minus, dx, pp);
   return out;
 }
 

@@ -18,7 +18,8 @@
 //   SOSC     the Hessian is positive definite on the null space of A (reduced Hessian).
 //
 // Derivatives in x are the NLP's own (exact: dual numbers in heliodrone's problems; a Hessian by
-// central differences of the exact gradient when the NLP has none). Derivatives in p come from
+// central differences of the exact gradient when the NLP has none). A problem that is only C1
+// (ParametricNlp::twice_differentiable false) has its one-sided differences compared too. Derivatives in p come from
 // central differences of those exact x-derivatives and of f, g and the bounds (one-sided
 // second-order differences at the edge of a parameter's range), since the problems are built
 // from parameters through code that is not templated on the scalar; each step is stated by the
@@ -55,6 +56,12 @@ class ParametricNlp {
   // Central-difference step of parameter k, and whether p_k may take `value` (else one-sided).
   virtual double parameter_step(int k) const = 0;
   virtual bool parameter_allowed(int k, double value) const = 0;
+  // False when f and g are only C1 in x or p at places (measured tables are monotone cubic
+  // interpolants: the second derivative jumps at their nodes). Then the Hessian's and the
+  // parameter partials' one-sided differences are compared as well, and a parameter whose
+  // derivatives differ on the two sides is flagged (KktSensitivity::parameter_note) instead of
+  // reported as the average of two one-sided derivatives.
+  virtual bool twice_differentiable() const { return true; }
   // Quantities to report derivatives of: q(x, p) and dq/dx (row-major num_outputs x n).
   virtual int num_outputs() const { return 0; }
   virtual bool outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,
@@ -108,6 +115,10 @@ struct KktSensitivity {
   int n = 0, parameters = 0, outputs = 0;
   // Per parameter: false when the problem could not be built on either side of it.
   std::vector<bool> parameter_ok;
+  // Per parameter: "" or why its derivatives are not two-sided (twice_differentiable() false:
+  // the one-sided results differ, a node of a C1 table or a switch of the battery's stop lies
+  // within the difference steps). dx_dp, df_dp and dq_dp hold the central values either way.
+  std::vector<std::string> parameter_note;
   // Filled when validity.valid(); row-major.
   std::vector<double> dx_dp;         // n x parameters
   std::vector<double> dmu_dp;        // |A| x parameters, in the order of `active`

@@ -22,10 +22,27 @@
 
 namespace heliodrone::sensitivity {
 
-class LeafNlp final : public ParametricNlp {
+// What the study needs of an optimal leaf's continuous problem, whichever models it flies:
+// the thesis's closed form (LeafNlp, below) or the data / motor / lipo models
+// (sensitivity/flight_leaf_nlp.hpp).
+class StudyLeafNlp : public ParametricNlp {
  public:
   enum Output { kObjective = 0, kCapacity = 1, kAuw = 2, kHoverPower = 3 };
   static constexpr int kNumOutputs = 4;
+  int num_outputs() const override { return kNumOutputs; }
+  // The NLP at p0 (its row order names the constraints).
+  virtual const nlp::NlpProblem& problem() const = 0;
+  // What its objective is divided by (minimised_objective's scale).
+  virtual double objective_scale() const = 0;
+  // The leaf's optimum as a start point (capacity in Ah, extra payload), or nullopt when the
+  // leaf has no feasible capacity.
+  virtual std::optional<std::vector<double>> exact_solution() const = 0;
+  // How exact_solution() was found, for the report.
+  virtual std::string solution_method() const = 0;
+};
+
+class LeafNlp final : public StudyLeafNlp {
+ public:
 
   // `paths` are key paths whose values the problem's parameters hold (get_parameter); `steps`
   // their central-difference steps. Throws HeliodroneError (kInvalidInput) when the leaf's items
@@ -38,15 +55,16 @@ class LeafNlp final : public ParametricNlp {
   std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override;
   double parameter_step(int k) const override { return steps_[static_cast<std::size_t>(k)]; }
   bool parameter_allowed(int k, double value) const override;
-  int num_outputs() const override { return kNumOutputs; }
   bool outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,
                std::span<double> dq_dx) const override;
 
   // The node NLP at p0 (its row order names the constraints: row_constraint).
   const bnb::RelaxationNlp& nlp() const { return *nlp0_; }
-  // Its exact solution (bracketing, capacity continuous) as a start point, or nullopt when the
-  // leaf has no feasible capacity.
-  std::optional<std::vector<double>> exact_solution() const;
+  const nlp::NlpProblem& problem() const override { return *nlp0_; }
+  double objective_scale() const override { return scales_.objective; }
+  // Its exact solution (bracketing, capacity continuous).
+  std::optional<std::vector<double>> exact_solution() const override;
+  std::string solution_method() const override { return "closed form (bracketing)"; }
   const std::vector<std::string>& paths() const { return paths_; }
 
  private:

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "sensitivity/flight_leaf_nlp.hpp"
 #include "sensitivity/leaf_nlp.hpp"
 
 namespace heliodrone::sensitivity {
@@ -135,7 +136,18 @@ std::vector<std::string> default_parameters(const bnb::Problem& problem) {
   if (unstudiable(problem, std::string(kAltitude)).empty()) {
     out.insert(out.end(), {std::string(kAltitude), std::string(kTemperature)});
   }
-  out.insert(out.end(), {"physics.figure_of_merit", "physics.depth_of_discharge"});
+  // The figure of merit is the momentum model's: the data and motor models have none.
+  const FlightModel& fm = problem.flight_model();
+  if (fm.propulsion == PropulsionKind::kMomentum) out.push_back("physics.figure_of_merit");
+  out.push_back("physics.depth_of_discharge");
+  // Issue 12's settings, where the problem flies them.
+  if (!problem.closed_form()) {
+    out.push_back("design.avionics_w");
+    if (fm.payload_electronics_w > 0) out.push_back("design.payload.electronics_w");
+  }
+  if (fm.battery == BatteryKind::kLipo) {
+    out.insert(out.end(), {"design.batteries.cell_resistance_ohm", "design.batteries.cutoff_cell_voltage_v"});
+  }
   for (const auto& line : p.lines) out.push_back("design.batteries.lines." + line.name + ".slope_g_per_mAh");
   // A rating the catalogue states for none of the problem's items never binds: its limit is left out.
   auto any_finite = [](const auto& items, auto rating) {
@@ -162,14 +174,6 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
     rep.objective = params.objective;
     rep.capacity_step_mAh = params.capacity_step_mAh;
     rep.range_relative_tolerance = options.ranging.relative_tolerance;
-    if (!problem.closed_form()) {
-      // The KKT derivatives and shadow prices differentiate the thesis's closed-form leaf
-      // (sensitivity/leaf_nlp.hpp); under another model they would describe another problem.
-      throw_input_error(SourcePos{"", 0, 0, "physics.propulsion"},
-                        "the sensitivity study differentiates the thesis models only ([physics] propulsion = "
-                        "\"thesis\", [design.batteries] model = \"thesis\", no avionics_w or payload "
-                        "electronics_w); this problem flies others");
-    }
     if (params.objective == DesignObjective::kMaxScreeningScore) {
       throw_input_error(SourcePos{"", 0, 0, "design.objective"},
                         "max-screening-score flies a fixed list of capacities: it has no continuous optimum to "
@@ -227,16 +231,46 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       const ParameterDef* def = find_def(table, path);
       steps.push_back(1e-4 * scale_of(path, def ? def->unit : "", *get_parameter(params, path)));
     }
-    LeafNlp leaf_nlp(problem, leaf, all_paths, steps);
-    const bnb::RelaxationNlp& nlp0 = leaf_nlp.nlp();
-    const auto exact = leaf_nlp.exact_solution();
+    // The thesis's closed-form leaf when the problem flies the thesis models and no studied
+    // parameter can take it off them (avionics or payload electronics watts); else the leaf
+    // that bnb/leaf_solve.hpp certifies (data, motor, lipo).
+    const bool closed_form = problem.closed_form() && std::none_of(all_paths.begin(), all_paths.end(), [](const auto& p) {
+      return p == "design.avionics_w" || p == "design.payload.electronics_w";
+    });
+    std::unique_ptr<StudyLeafNlp> leaf_nlp;
+    if (closed_form) {
+      leaf_nlp = std::make_unique<LeafNlp>(problem, leaf, all_paths, steps);
+    } else {
+      leaf_nlp = std::make_unique<FlightLeafParametricNlp>(problem, leaf, all_paths, steps);
+    }
+    const nlp::NlpProblem& nlp0 = leaf_nlp->problem();
+    const auto exact = leaf_nlp->exact_solution();
     if (!exact) {
       throw HeliodroneError(
           Error{ErrorCode::kInternal, "the optimal design's continuous problem has no feasible capacity", {}});
     }
     const std::vector<double>& x = *exact;
     rep.continuous_capacity_mAh = x[0] * 1000.0;
-    rep.continuous_objective = nlp0.objective_in_units(x);
+    rep.continuous_method = leaf_nlp->solution_method();
+    {
+      std::vector<double> q(StudyLeafNlp::kNumOutputs), dq(StudyLeafNlp::kNumOutputs * x.size());
+      const std::vector<double> p0 = leaf_nlp->parameter_values();
+      if (!leaf_nlp->outputs(p0, x, q, dq)) {
+        throw HeliodroneError(
+            Error{ErrorCode::kInternal, "the optimal design's continuous problem cannot be evaluated at its optimum", {}});
+      }
+      rep.continuous_objective = q[StudyLeafNlp::kObjective];
+    }
+    if (!closed_form) {
+      rep.notes.push_back(fmt::format(
+          "the continuous problem flies {} propulsion and the {} battery: exact first derivatives in capacity (dual "
+          "numbers through flight_point), its Hessian by central differences of them; {}",
+          propulsion_model_name(problem.flight_model().propulsion), to_string(problem.flight_model().battery),
+          problem.flight_model().propulsion == PropulsionKind::kData
+              ? "measured tables are monotone cubic interpolants (C1 only): a parameter whose one-sided derivatives "
+                "differ (a table node at the point) is reported as not differentiable"
+              : "a parameter whose one-sided derivatives differ is reported as not differentiable"));
+    }
     if (rep.capacity_step_mAh > 0) {
       rep.notes.push_back(fmt::format(
           "capacity in {:.0f} mAh steps: the design's {:.0f} mAh is on the grid; multipliers and derivatives are those "
@@ -265,7 +299,7 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
                                       "multipliers by least squares at the exact solution",
                                       options.nlp, r.message));
     }
-    const KktSensitivity kkt = kkt_sensitivity(leaf_nlp, x, lambda, zl, zu, options.kkt);
+    const KktSensitivity kkt = kkt_sensitivity(*leaf_nlp, x, lambda, zl, zu, options.kkt);
     rep.validity = kkt.validity;
     rep.linear_solver = to_string(kkt.solver_used);
     rep.kkt_size = kkt.kkt_size;
@@ -273,7 +307,7 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       rep.active_set.push_back(a.kind == ActiveConstraint::kRow ? nlp0.constraint_name(a.index) : bound_name(a));
     }
     const double sigma = is_maximised(params.objective) ? -1.0 : 1.0;
-    const double s_f = nlp0.scales().objective;
+    const double s_f = leaf_nlp->objective_scale();
     const int np = kkt.parameters;
     auto index_of_limit = [&](Constraint c) -> int {
       for (std::size_t k = 0; k < all_paths.size(); ++k) {
@@ -368,11 +402,14 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
                                                        lo.reason == RangeEnd::Reason::kInfeasible)) ||
                              (hi.value == ps.value && (hi.reason == RangeEnd::Reason::kSwitch ||
                                                        hi.reason == RangeEnd::Reason::kInfeasible)));
-      ps.valid = kkt.validity.valid() && kkt.parameter_ok[k] && !at_switch;
+      const std::string& kink = kkt.parameter_note.empty() ? std::string() : kkt.parameter_note[k];
+      ps.valid = kkt.validity.valid() && kkt.parameter_ok[k] && !at_switch && kink.empty();
       if (!kkt.validity.valid()) {
         ps.why = "degenerate point: " + kkt.validity.why;
       } else if (!kkt.parameter_ok[k]) {
         ps.why = "the problem cannot be built on either side of this value";
+      } else if (!kink.empty()) {
+        ps.why = kink;
       } else if (at_switch) {
         ps.why = "the catalogue choice changes at this value (a switch point): no two-sided derivative";
       }
@@ -381,10 +418,10 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       if (ps.valid) {
         auto dq = [&](int output) { return kkt.dq_dp[static_cast<std::size_t>(output) * np + k]; };
         ps.d_objective = sigma * s_f * kkt.df_dp[k];
-        ps.d_objective_chain = dq(LeafNlp::kObjective);
-        ps.d_capacity_mAh = dq(LeafNlp::kCapacity);
-        ps.d_auw_g = dq(LeafNlp::kAuw);
-        ps.d_hover_power_w = dq(LeafNlp::kHoverPower);
+        ps.d_objective_chain = dq(StudyLeafNlp::kObjective);
+        ps.d_capacity_mAh = dq(StudyLeafNlp::kCapacity);
+        ps.d_auw_g = dq(StudyLeafNlp::kAuw);
+        ps.d_hover_power_w = dq(StudyLeafNlp::kHoverPower);
         ps.elasticity = rep.continuous_objective != 0 ? ps.d_objective * ps.value / rep.continuous_objective : nan;
       }
 
@@ -473,6 +510,7 @@ json SensitivityReport::to_json() const {
   out["chosen"] = brief(design);
   out["continuous"] = {{"capacity_step_mAh", capacity_step_mAh},
                        {"capacity_mAh", continuous_capacity_mAh},
+                       {"method", continuous_method},
                        {"objective", continuous_objective},
                        {"multipliers_from", multipliers_from},
                        {"nlp_message", nlp_message},

@@ -8,8 +8,11 @@
 //
 // What is computed, and on what:
 //  - The optimum: bnb::solve on the problem as it stands (node NLP "none": exact bounds).
-//  - Multipliers (shadow prices): the optimal leaf's continuous problem (sensitivity/leaf_nlp.hpp,
-//    capacity continuous) solved by Ipopt from its exact solution, or by NLopt with least-squares
+//  - Multipliers (shadow prices): the optimal leaf's continuous problem (capacity continuous:
+//    sensitivity/leaf_nlp.hpp under the thesis models, whose leaf is a closed form;
+//    sensitivity/flight_leaf_nlp.hpp under the data, motor and lipo models, the leaf
+//    bnb/leaf_solve.hpp certifies, or when avionics or payload electronics watts are studied)
+//    solved by Ipopt from its exact solution, or by NLopt with least-squares
 //    multipliers on the active set (nlp::least_squares_multipliers). Reported per constraint as
 //    d(optimal objective)/d(limit) in the objective's units per unit of the limit, for the
 //    constraint's own row (the thrust-ratio limit also sets the 2:1 point of the current rows;
@@ -23,7 +26,9 @@
 //    same continuous problem (sensitivity/kkt.hpp), parameter partials by central differences of
 //    exact x-derivatives. Reported only where LICQ, strict complementarity and second-order
 //    sufficiency hold and the parameter is not at a switch point of the choice; else null with
-//    the reason.
+//    the reason. Under the data propulsion the continuous problem is only C1 (measured tables
+//    are monotone cubic interpolants), so a parameter whose one-sided derivatives differ (a
+//    table node at the point) is reported as not differentiable too (kkt.hpp).
 //  - Ranging (sensitivity/ranging.hpp), the tornado (objective at -/+ the natural step, full
 //    re-solves: the choice may change) and, for plots, the optimal objective across each range.
 //  - For each enabled constraint: the optimum with it switched off (one re-solve each).
@@ -109,6 +114,7 @@ struct SensitivityReport {
   bnb::DesignRecord design;
   double capacity_step_mAh = 0;
   double continuous_capacity_mAh = 0, continuous_objective = 0;  // the continuous optimum at the same choice
+  std::string continuous_method;  // how it was found (closed form, or the certified leaf solve)
   std::string multipliers_from;  // "ipopt", "nlopt (least squares on the active set)", ...
   std::string nlp_message;
   Validity validity;
@@ -128,7 +134,9 @@ struct SensitivityReport {
 
 // The parameters studied when none are named: payload, frame and fixed masses, air density,
 // altitude and temperature (when the density comes from them or is the ISA one), figure of
-// merit, depth of discharge, the own battery lines' mass per mAh, every enabled constraint's
+// merit (the momentum propulsion only), depth of discharge, avionics (and payload electronics,
+// when given) watts off the thesis models, the lipo cells' resistance and cut-off under the lipo
+// battery, the own battery lines' mass per mAh, every enabled constraint's
 // limit (the required flight time by its own key) but the current limits of a rating no item of
 // the problem states (they never bind). A built-in battery family (thesis-12s, the catalogue's
 // fits) has no mass-per-mAh parameter: give the formulation an own battery line to study it.

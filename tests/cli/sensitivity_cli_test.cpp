@@ -72,14 +72,47 @@ TEST(SensitivityCli, UnknownParameterIsRefusedWithStatusTwoAndTheValidNames) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
-// The KKT system is the thesis models' closed-form leaf: under the data propulsion (issue 12)
-// the study is refused as bad input, naming the key, rather than reporting another problem's numbers.
-TEST(SensitivityCli, OtherPhysicsThanTheThesisIsRefusedNamingTheKey) {
-  const auto r = run_heliodrone(scratch(), "sensitivity '" + kSource +
-                                               "/formulations/thesis-40min.toml' --set physics.propulsion=data");
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("physics.propulsion"), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
+// Under issue 12's physics (data propulsion, lipo battery) the study differentiates the leaf the
+// branch-and-bound certifies: the report comes out, and its numbers agree with `design` re-run
+// with the parameter moved (continuous capacity: the design is the continuous optimum).
+TEST(SensitivityCli, TheDataPropulsionAndLipoBatteryReportComesOutWithItsValuesChecked) {
+  const std::string f = "'" + kSource + "/formulations/thesis-40min.toml' --set physics.propulsion=data --set "
+                        "design.batteries.model=lipo --set design.batteries.capacity_step_mAh=0";
+  const auto r = run_heliodrone(scratch(), "sensitivity " + f +
+                                               " --format json --params design.payload.water_g,design.avionics_w");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["validity"]["valid"].get<bool>()) << j["validity"]["why"];
+  EXPECT_EQ(j["continuous"]["multipliers_from"], "ipopt");
+  EXPECT_NE(j["continuous"]["method"].get<std::string>().find("certified leaf solve"), std::string::npos);
+  auto design_objective = [&](const std::string& set) {
+    const auto d = run_heliodrone(scratch(), "design " + f + " --format json --set " + set);
+    EXPECT_EQ(d.status, 0) << d.err;
+    return json::parse(d.out)["objective"]["value"].get<double>();
+  };
+  const double f0 = j["objective"]["value"].get<double>();
+  EXPECT_NEAR(design_objective("design.payload.water_g=800"), f0, 1e-12 * f0);
+  // d(mass)/d(water) and d(mass)/d(avionics watts) against `design` at +-100 g and +-10 W.
+  ASSERT_EQ(j["parameters"].size(), 2u);
+  const auto& water = j["parameters"][0];
+  const auto& avionics = j["parameters"][1];
+  ASSERT_TRUE(water["valid"].get<bool>() && avionics["valid"].get<bool>()) << water["why"] << avionics["why"];
+  EXPECT_EQ(avionics["value"].get<double>(), 20);  // the default for new formulations' physics
+  const double dw = (design_objective("design.payload.water_g=900") - design_objective("design.payload.water_g=700")) / 200;
+  EXPECT_NEAR(water["d_objective"].get<double>(), dw, 0.02 * dw);
+  EXPECT_GT(water["d_auw_g"].get<double>(), 1.0);  // more than its own gram: a bigger battery too
+  const double da = (design_objective("design.avionics_w=30") - design_objective("design.avionics_w=10")) / 20;
+  EXPECT_NEAR(avionics["d_objective"].get<double>(), da, 0.02 * da);
+  // The flight time binds with a positive shadow price (kg per minute), as `design` shows.
+  bool flight_time = false;
+  for (const auto& c : j["constraints"]) {
+    if (c["name"] != "min_flight_time_min") continue;
+    flight_time = true;
+    // Forward: below about 39.5 min another motor wins.
+    const double dt = (design_objective("design.required_flight_time_min=40.5") - f0) / 0.5;
+    EXPECT_NEAR(c["multiplier"].get<double>(), dt, 0.03 * dt);
+  }
+  EXPECT_TRUE(flight_time);
 }
 
 TEST(SensitivityCli, StudiesTheCoupledJobsFinalDrone) {

@@ -271,5 +271,65 @@ TEST(KktSensitivity, FlagsAPointThatIsNotStationary) {
   EXPECT_FALSE(s.validity.valid());
 }
 
+// min (x - p)^2 + [x > 0] x^2: C1, its second derivative jumps at x = 0 (as a measured table's
+// interpolant at a node). For p > 0 the optimum is x = p / 2 (dx/dp = 1/2); for p < 0, x = p
+// (dx/dp = 1); at p = 0 the optimum sits on the node and has no two-sided derivative.
+class Kinked final : public nlp::NlpProblem {
+ public:
+  explicit Kinked(double p) : p_(p) {}
+  int num_variables() const override { return 1; }
+  int num_constraints() const override { return 0; }
+  void bounds(std::span<double> xl, std::span<double> xu, std::span<double>, std::span<double>) const override {
+    xl[0] = -5, xu[0] = 5;
+  }
+  bool objective(std::span<const double> x, double& f) const override {
+    f = (x[0] - p_) * (x[0] - p_) + (x[0] > 0 ? x[0] * x[0] : 0.0);
+    return true;
+  }
+  bool objective_gradient(std::span<const double> x, std::span<double> g) const override {
+    g[0] = 2 * (x[0] - p_) + (x[0] > 0 ? 2 * x[0] : 0.0);
+    return true;
+  }
+  bool constraints(std::span<const double>, std::span<double>) const override { return true; }
+  bool constraint_jacobian(std::span<const double>, std::span<double>) const override { return true; }
+
+ private:
+  double p_;
+};
+
+class KinkedFamily final : public ParametricNlp {
+ public:
+  explicit KinkedFamily(double p0) : p0_(p0) {}
+  int num_parameters() const override { return 1; }
+  std::vector<double> parameter_values() const override { return {p0_}; }
+  std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override { return std::make_unique<Kinked>(p[0]); }
+  double parameter_step(int) const override { return 1e-4; }
+  bool parameter_allowed(int, double) const override { return true; }
+  bool twice_differentiable() const override { return false; }
+
+ private:
+  double p0_;
+};
+
+TEST(KktSensitivity, AC1ProblemAtANodeOfItsSecondDerivativeIsFlaggedAndElsewhereSolved) {
+  const std::vector<double> z = {0.0};
+  // Away from the node, on either side: the known derivatives, no note.
+  for (const auto& [p, slope] : {std::pair<double, double>{1.0, 0.5}, {-1.0, 1.0}}) {
+    const KinkedFamily fam(p);
+    const std::vector<double> x = {p > 0 ? p / 2 : p};
+    const KktSensitivity s = kkt_sensitivity(fam, x, {}, z, z, KktOptions{});
+    ASSERT_TRUE(s.validity.valid()) << s.validity.why;
+    EXPECT_EQ(s.parameter_note[0], "") << p;
+    EXPECT_NEAR(s.dx_dp[0], slope, 1e-6) << p;
+  }
+  // On the node: left and right derivatives 1 and 1/2; flagged, not reported as the 2/3 of the
+  // averaged Hessian.
+  const KinkedFamily fam(0.0);
+  const std::vector<double> x = {0.0};
+  const KktSensitivity s = kkt_sensitivity(fam, x, {}, z, z, KktOptions{});
+  EXPECT_TRUE(s.validity.stationary);
+  EXPECT_NE(s.parameter_note[0].find("one-sided derivatives differ"), std::string::npos) << s.parameter_note[0];
+}
+
 }  // namespace
 }  // namespace heliodrone::sensitivity
