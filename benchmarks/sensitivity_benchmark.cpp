@@ -1,5 +1,7 @@
-// The sensitivity report's cost, side by side with what it is built on: for thesis-40min and for
-// the default formulation's final drone (thesis-heliostat-cleaning), the plain job (the design
+// The sensitivity report's cost, side by side with what it is built on: for thesis-40min, for
+// thesis-40min under issue 12's default physics (data propulsion, lipo battery: the certified
+// leaf's continuous problem) and for the default formulation's final drone
+// (thesis-heliostat-cleaning), the plain job (the design
 // job with its explanations; the coupled loop) against the whole sensitivity report (JSON only,
 // and with the plots' curves and the files written through gnuplot), and `heliodrone
 // sensitivity` as a fresh process. Also the re-solves the ranging spent against what a grid at
@@ -62,9 +64,22 @@ int main(int argc, char** argv) {
   }
   const std::string binary = (std::filesystem::path(argv[0]).parent_path() / "heliodrone").string();
   const auto out_dir = std::filesystem::temp_directory_path() / "heliodrone-sensitivity-benchmark";
-  for (const char* name : {"thesis-40min.toml", "thesis-heliostat-cleaning.toml"}) {
+  struct Case {
+    const char* name;
+    std::vector<Override> overrides;
+    const char* sets;  // the same overrides on the command line
+  };
+  const std::vector<Case> cases = {
+      {"thesis-40min.toml", {}, ""},
+      {"thesis-40min.toml",
+       {{"physics.propulsion", "\"data\""}, {"design.batteries.model", "\"lipo\""}},
+       " --set physics.propulsion=data --set design.batteries.model=lipo"},
+      {"thesis-heliostat-cleaning.toml", {}, ""},
+  };
+  for (const auto& c : cases) {
+    const char* name = c.name;
     const std::string file = source + "/formulations/" + name;
-    auto f = load_formulation(file);
+    auto f = load_formulation(file, c.overrides);
     if (!f) {
       fmt::print("{}: {}\n", name, f.error().to_string());
       return 1;
@@ -74,7 +89,7 @@ int main(int argc, char** argv) {
       fmt::print("{}: {}\n", name, catalog.error().to_string());
       return 1;
     }
-    fmt::print("{} ({} repeats in one process)\n", name, repeat);
+    fmt::print("{}{} ({} repeats in one process)\n", name, c.sets, repeat);
     Timing base;
     if (f->field) {
       jobs::CoupledJobOptions co;
@@ -100,7 +115,8 @@ int main(int argc, char** argv) {
       if (!w) fmt::print("  write_outputs: {}\n", w.error().to_string());
     });
     row("the same with curves, sensitivity.json and the plots", with_plots, base.median);
-    const std::string cmd = fmt::format("'{}' sensitivity '{}' --out '{}' > /dev/null", binary, file, out_dir.string());
+    const std::string cmd =
+        fmt::format("'{}' sensitivity '{}'{} --out '{}' > /dev/null", binary, file, c.sets, out_dir.string());
     const Timing process = time_it(std::min(repeat, 3), [&] {
       std::filesystem::remove_all(out_dir);
       if (std::system(cmd.c_str()) != 0) fmt::print("  {} failed\n", cmd);
