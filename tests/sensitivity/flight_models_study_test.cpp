@@ -260,8 +260,9 @@ TEST(SensitivityFlightModels, DerivativesEqualFiniteDifferencesOfReSolvesUnderDa
 }
 
 TEST(SensitivityFlightModels, TheObjectivesDerivativeIsThatOfTheBranchAndBoundsOwnOptimum) {
-  // Capacity continuous: the design is the continuous optimum, so d_objective is the derivative
-  // of full re-solves (branch-and-bound, leaf gap 1e-11) where the choice holds.
+  // Capacity continuous: the design is the continuous optimum, so d_objective (and the binding
+  // flight time's shadow price) is the derivative of full re-solves (branch-and-bound through
+  // set_parameter, leaf gap 1e-11) where the choice holds.
   const bnb::Problem p = under("data", {{"design.batteries.capacity_step_mAh", "0"}});
   const SensitivityReport r = study(p, {"design.payload.water_g", "physics.air_density_kg_m3", "design.avionics_w",
                                         "design.batteries.cell_resistance_ohm", "design.required_flight_time_min"});
@@ -270,6 +271,7 @@ TEST(SensitivityFlightModels, TheObjectivesDerivativeIsThatOfTheBranchAndBoundsO
   bnb::SolverOptions so;
   so.nlp = "none";
   so.leaf_relative_gap = 1e-11;
+  double by_bnb_time = 0;
   for (const auto& ps : r.parameters) {
     ASSERT_TRUE(ps.valid) << ps.name << ": " << ps.why;
     const double h = 1e-4 * ps.scale;
@@ -283,7 +285,18 @@ TEST(SensitivityFlightModels, TheObjectivesDerivativeIsThatOfTheBranchAndBoundsO
       f[side] = s.objective;
     }
     expect_close(ps.d_objective, (f[1] - f[0]) / (2 * h), r.objective_value, ps.scale, ps.name);
+    if (ps.name == "design.required_flight_time_min") by_bnb_time = (f[1] - f[0]) / (2 * h);
   }
+  // The binding flight time's shadow price is the same branch-and-bound derivative.
+  bool found = false;
+  for (const auto& cs : r.constraints) {
+    if (cs.name != "min_flight_time_min") continue;
+    found = true;
+    ASSERT_TRUE(cs.multiplier && cs.active_continuous) << cs.multiplier_note;
+    EXPECT_GT(*cs.multiplier, 0);
+    expect_close(*cs.multiplier, by_bnb_time, r.objective_value, 40, "min_flight_time_min's multiplier");
+  }
+  EXPECT_TRUE(found);
 }
 
 TEST(SensitivityFlightModels, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveTheStatedSigns) {
