@@ -2,7 +2,11 @@
 // fresh build from the catalogue gives; warm starts and cutoffs change the work, not the answer;
 // --top N lists exactly enumeration's N best.
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -104,6 +108,53 @@ TEST(Resolve, OneParameterByKeyPathChangesTheAnswerAsARebuildWould) {
   const auto unknown = p->set_parameter("design.rotors", 6);
   ASSERT_FALSE(unknown);
   EXPECT_NE(unknown.error().message.find("not a parameter"), std::string::npos) << unknown.error().message;
+}
+
+TEST(Resolve, TheFlightModelsSettingsReSolveAsAFreshBuildWould) {
+  // Issue 12's numeric settings are parameters: set on a built problem they give exactly what a
+  // build with them gives, under each non-thesis model (the thesis propulsion with avionics
+  // watts leaves the closed form for the certified leaf solve).
+  const std::vector<std::pair<std::string, double>> settings = {
+      {"design.avionics_w", 35}, {"design.payload.electronics_w", 15}, {"design.batteries.cell_resistance_ohm", 0.006},
+      {"design.batteries.cutoff_cell_voltage_v", 3.45}, {"physics.max_duty", 0.9}};
+  int compared = 0, moved = 0;  // moved: the setting changed the optimum (it is not ignored)
+  for (const auto& m : testing::kModelChoices) {
+    int feasible = 0;
+    for (std::uint64_t seed = 1; seed <= 20 && feasible < 2; ++seed) {
+      const auto inst = testing::with_models(testing::random_instance(seed, 4, 2), m);
+      if (inst.spec.objective == DesignObjective::kMaxScreeningScore) continue;
+      auto built = testing::build_problem(inst);
+      ASSERT_TRUE(built) << built.error().to_string();
+      SolverOptions first;
+      first.nlp = "none";
+      const Summary base = solve(*built, first);
+      if (!base.best) continue;
+      ++feasible;
+      for (const auto& [path, value] : settings) {
+        Problem resolved = *built;
+        ASSERT_TRUE(resolved.set_parameter(path, value)) << path;
+        testing::RandomInstance changed = inst;
+        DesignParameters p = inst.parameters();
+        ASSERT_EQ(set_parameter(p, path, value), "") << path;
+        changed.spec.flight = p.flight;
+        auto fresh = testing::build_problem(changed);
+        ASSERT_TRUE(fresh) << fresh.error().to_string();
+        ASSERT_TRUE(fresh->flight_model() == resolved.flight_model()) << path;
+        SolverOptions so;
+        so.nlp = "none";
+        const Summary a = solve(resolved, so), b = solve(*fresh, so);
+        ASSERT_EQ(to_string(a.status), std::string(to_string(b.status))) << inst.label << " " << path;
+        if (!a.best) continue;
+        EXPECT_EQ(a.best->leaf, b.best->leaf) << inst.label << " " << path;
+        EXPECT_EQ(a.objective, b.objective) << inst.label << " " << path;
+        ++compared;
+        if (a.objective != base.objective) ++moved;
+      }
+    }
+  }
+  EXPECT_GE(compared, 20);
+  EXPECT_GE(moved, compared / 2);
+  std::printf("[ flight-model settings ] %d re-solves equal to fresh builds, %d moved the optimum\n", compared, moved);
 }
 
 TEST(Resolve, WarmStartsAndCutoffsChangeTheWorkNotTheAnswer) {
