@@ -105,14 +105,32 @@ Expected<Discharge> constant_power_discharge(const BatteryModel& b, double power
                                power_w, start_v, cutoff_v),
                    {}};
     }
-    double lo = soc_floor, hi = 1.0;  // v(lo) < cutoff <= v(hi)
-    for (int it = 0; it < 80; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      double v = 0;
-      loaded(mid, v);
-      (v < cutoff_v ? lo : hi) = mid;
+    if (b.ocv == OcvCurve::kLipoTable && cutoff_v * cutoff_v >= r * power_w) {
+      // V = E - R I with I = P / V: the loaded voltage is the cut-off where the OCV is
+      // E* = V_c + R P / V_c (on the high-voltage branch, V_c^2 >= R P), and the OCV is piecewise
+      // linear in SoC, so the stop is one inversion of the table (exact; a bisection took 80 steps).
+      const double v_cell = (cutoff_v + r * power_w / cutoff_v) / b.cells_series;
+      std::size_t k = 0;
+      while (k + 2 < kSoc.size() && v_cell > kVolt[k + 1]) ++k;
+      const double slope = (kVolt[k + 1] - kVolt[k]) / (kSoc[k + 1] - kSoc[k]);
+      soc_end = std::clamp(kSoc[k] + (v_cell - kVolt[k]) / slope, soc_floor, 1.0);
+      // Round-off: keep the stop on the side where the loaded voltage is at the cut-off or above.
+      for (int it = 0; it < 8; ++it) {
+        double v = 0;
+        loaded(soc_end, v);
+        if (v >= cutoff_v || soc_end >= 1.0) break;
+        soc_end = std::min(1.0, soc_end + 4 * std::numeric_limits<double>::epsilon());
+      }
+    } else {
+      double lo = soc_floor, hi = 1.0;  // v(lo) < cutoff <= v(hi)
+      for (int it = 0; it < 80; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        double v = 0;
+        loaded(mid, v);
+        (v < cutoff_v ? lo : hi) = mid;
+      }
+      soc_end = hi;
     }
-    soc_end = hi;
     d.stopped_by_voltage = true;
   }
   // t = Q integral_{soc_end}^{1} dsoc / I(soc) [h]; dt/dP = -Q integral I_P / I^2 (+ the moving
@@ -130,6 +148,32 @@ Expected<Discharge> constant_power_discharge(const BatteryModel& b, double power
   constexpr int kPerPiece = 4;
   for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
     const double piece = cuts[c + 1] - cuts[c];
+    if (b.ocv == OcvCurve::kLipoTable && piece > 0) {
+      // The OCV is linear on the piece (e = cells v(soc), de/dsoc = g), so the integral is closed:
+      // 1/I = (e + sqrt(e^2 - A)) / (2P), A = 4 R P, and
+      // integral de (e + sqrt(e^2 - A)) = Phi(e) = e^2/2 + (e sqrt(e^2 - A) - A ln(e + sqrt(e^2 - A))) / 2,
+      // dPhi/dP = -2 R ln(e + sqrt(e^2 - A)) (+ a constant that cancels).
+      double slope = 0;
+      lipo_cell_ocv_v(0.5 * (cuts[c] + cuts[c + 1]), &slope);
+      const double g = b.cells_series * slope;
+      const double ea = pack_ocv_v(b, cuts[c]), eb = pack_ocv_v(b, cuts[c + 1]);
+      const double big_a = 4 * r * power_w;
+      if (ea * ea < big_a) {
+        auto i = pack_current_a(b, cuts[c], power_w);
+        return i.error();
+      }
+      auto phi = [&](double e, double& log_term) {
+        const double root = std::sqrt(e * e - big_a);
+        log_term = std::log(e + root);
+        return 0.5 * e * e + 0.5 * (e * root - big_a * log_term);
+      };
+      double la = 0, lb = 0;
+      const double fa = phi(ea, la), fb = phi(eb, lb);
+      const double integral = (fb - fa) / (2 * power_w * g);
+      t_h += integral;
+      dt_h += -integral / power_w + (-2 * r) * (lb - la) / (2 * power_w * g);
+      continue;
+    }
     for (int k = 0; k < kPerPiece; ++k) {
       const double a = cuts[c] + piece * k / kPerPiece;
       const double h = piece / kPerPiece;

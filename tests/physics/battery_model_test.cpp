@@ -103,6 +103,39 @@ TEST(BatteryModel, CutOffVoltageEndsTheFlightFirstUnderHeavyLoadWithExactDerivat
   EXPECT_NEAR(d->dtime_s_per_w, fd, 1e-4 * std::abs(fd));
 }
 
+// The closed-form time (the OCV is linear between table rows, so the integral of 1/I is exact)
+// against a brute-force midpoint sum of Q dsoc / I(soc) on 200 000 steps, with and without the
+// cut-off stopping the flight, and the stop where the loaded voltage is the cut-off.
+TEST(BatteryModel, ClosedFormTimeEqualsABruteForceIntegralOfTheCurrent) {
+  int stops = 0;
+  for (double r_cell : {0.0, 0.003, 0.02}) {
+    for (double power : {300.0, 1500.0, 3000.0}) {
+      BatteryModel b = pack12s(16.0);
+      b.cell_resistance_ohm = r_cell;
+      b.cutoff_cell_voltage_v = 3.45;
+      b.usable_depth_of_discharge = 0.85;
+      auto d = constant_power_discharge(b, power);
+      if (!d && r_cell == 0.02 && power > 1000) continue;  // the tired pack cannot fly that (said)
+      ASSERT_TRUE(d) << d.error().to_string();
+      if (d->stopped_by_voltage) ++stops;
+      if (d->stopped_by_voltage) {
+        double v = 0;
+        ASSERT_TRUE(pack_current_a(b, d->end_soc, power, &v));
+        EXPECT_NEAR(v, 12 * 3.45, 1e-9) << "r " << r_cell << " P " << power;
+      }
+      const int n = 200000;
+      const double lo = d->end_soc, step = (1.0 - lo) / n;
+      double t_h = 0;
+      for (int k = 0; k < n; ++k) t_h += step / *pack_current_a(b, lo + (k + 0.5) * step, power);
+      EXPECT_NEAR(d->time_s, 3600 * b.capacity_ah * t_h, 1e-8 * d->time_s) << "r " << r_cell << " P " << power;
+      const double h = 1e-3 * power;
+      const double fd = (constant_power_discharge(b, power + h)->time_s - constant_power_discharge(b, power - h)->time_s) / (2 * h);
+      EXPECT_NEAR(d->dtime_s_per_w, fd, 1e-5 * std::abs(fd)) << "r " << r_cell << " P " << power;
+    }
+  }
+  EXPECT_GE(stops, 2) << "the cut-off stop is exercised";
+}
+
 TEST(BatteryModel, LegIntegrationAgreesWithTheQuadrature) {
   const BatteryModel b = pack12s(22.0);
   auto d = constant_power_discharge(b, 1000.0);
