@@ -1104,16 +1104,6 @@ DesignFront design_front(bnb::Problem& problem, const std::vector<ParetoObjectiv
   if (options.reference && options.reference->size() != objectives.size()) {
     throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
   }
-  if (!problem.closed_form() &&
-      std::find(objectives.begin(), objectives.end(), ParetoObjective::kPayload) != objectives.end()) {
-    // Measured: the shipped catalogue's payload/mass front takes minutes under the data
-    // propulsion (max-payload leaves are two-variable certified solves, and the slack tests'
-    // tightened epsilons leave them slivers to certify), against 0.02 s under the thesis models.
-    throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
-                      "a payload front under the data or motor propulsion or the lipo battery is not supported yet "
-                      "(its leaf solves are too slow to certify); use --set physics.propulsion=thesis "
-                      "--set design.batteries.model=thesis, or hold payload by design.constraints.min_payload_g");
-  }
   Engine engine(problem, objectives, options);
   return engine.run();
 }

@@ -45,7 +45,7 @@
 // data/motor propulsion or the lipo battery, leaf values are certified leaf solves
 // (bnb/leaf_solve.hpp, the branch-and-bound's own, to its relative gap), so switch points are
 // exact to their tolerance only where the two curves differ by more than that gap. Payload
-// fronts are refused there (two-variable certified leaves: minutes on the shipped catalogue).
+// fronts are the slow case there (two-variable certified leaves: ~30 s on the shipped catalogue).
 // What is exact and what is not: each point is an optimum of its scalarised problem to the
 // branch-and-bound's gap (bnb/solver.hpp: a true gap of the model); segments are exact curves;
 // switch points are exact to the stated tolerance. Between points, a combination that beats the

@@ -193,7 +193,7 @@ std::vector<Case> cases() {
 std::vector<Case> model_cases() {
   using P = ParetoObjective;
   const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime}, {P::kFlightTime, P::kCost},
-                                           {P::kMass, P::kThrustMargin}, {P::kEmptyMass, P::kFlightTime}};
+                                           {P::kMass, P::kThrustMargin}, {P::kPayload, P::kMass}};
   std::vector<Case> out;
   for (std::uint64_t s = 201; s <= 216; ++s) {
     out.push_back({s, two[s % two.size()], s % 4 == 1, &bnb::testing::kModelChoices[s % 2 == 0 ? 1 : 2]});

@@ -144,7 +144,7 @@ TEST(ParetoJob, BadObjectivesAreRefusedWithTheValidNames) {
 // Under the data propulsion with the lipo battery (issue 12, the default for new formulations):
 // the front's points are the certified leaf solves the design job flies, its ends the
 // single-objective optima, each point re-runs with `design`, and the header says what the leaf
-// gap means. A payload front is refused there (too slow to certify, for now).
+// gap means; a payload front there starts at the lightest drone.
 TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
   auto over = kFront;
   over.push_back({"physics.propulsion", "\"data\""});
@@ -196,11 +196,18 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
     EXPECT_EQ(x->summary.design->label, p.design.label) << "point " << i;
     EXPECT_NEAR(x->summary.design->capacity_mAh, p.design.capacity_mAh, 1e-4 * p.design.capacity_mAh) << "point " << i;
   }
-  o.objectives = "payload,mass";
-  auto payload = run_pareto(k40, over, o);
-  ASSERT_FALSE(payload);
-  EXPECT_EQ(payload.error().code, ErrorCode::kInvalidInput);
-  EXPECT_NE(payload.error().message.find("payload front"), std::string::npos) << payload.error().message;
+  // A payload front there (its leaves are two-variable certified solves): the lightest drone
+  // carries the devices only, and is the min-mass design.
+  auto four = over;
+  four.push_back({"design.rotors", "[4]"});
+  o.objectives = "mass,payload";
+  o.front.max_points = 4;
+  auto payload = run_pareto(k40, four, o);
+  ASSERT_TRUE(payload && payload->call.ok);
+  ASSERT_EQ(payload->status(), pareto::FrontStatus::kFront);
+  EXPECT_EQ(payload->design.optimised, ParetoObjective::kPayload);
+  EXPECT_NEAR(payload->design.points.front().values[1], 2800.0, 1e-3);
+  EXPECT_NEAR(payload->design.points.front().values[0], f.points.front().values[0], 1e-6 * f.points.front().values[0]);
 }
 
 TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
