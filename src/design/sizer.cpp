@@ -98,6 +98,7 @@ DroneDesign CatalogSizer::to_design(const bnb::Problem& pb, const bnb::DesignPoi
   d.max_thrust_g = std::isfinite(check.max_thrust_n) ? check.max_thrust_n / pb.constants().gravity_m_s2 * 1000 : 0;
   d.price_usd = check.cost_usd;
   d.price_notes = rec.price_notes;
+  d.models = check.models;
   return d;
 }
 
@@ -264,6 +265,7 @@ std::optional<DroneDesign> FixedMassSizer::evaluate(std::size_t i, double capaci
   d.label = fmt::format("{} propeller, {} {:.0f} mAh, {} rotors, fixed {:.0f} g airframe", c.label, sweep_.battery.name,
                         capacity_mAh, sweep_.rotors, (in.mass_without_battery_kg * 1000 - payload_g));
   d.motor = "fixed-mass build";
+  d.models = fmt::format("propulsion {}, battery thesis (the sweep's fixed-mass build)", c.propulsion->name());
   d.propeller = c.label;
   d.esc = "fixed-mass build";
   d.battery = sweep_.battery.name;

@@ -50,6 +50,7 @@ struct DroneDesign {
   double max_thrust_g = 0;      // all rotors at full throttle; 0 when unknown
   double price_usd = 0;         // the price model: catalogue prices where known, [prices] rules else
   std::vector<std::string> price_notes;  // which parts are priced by estimate
+  std::string models;           // the propulsion and battery models it was flown with
   // Where it came from (for curves): CatalogSizer leaf, or FixedMassSizer case index.
   std::optional<bnb::DesignPoint> point;
   int case_index = -1;

@@ -142,6 +142,7 @@ const char* sizer_objective_text(DesignObjective o) {
 
 json drone_json(const DroneDesign& d) {
   return json{{"label", d.label},
+              {"models", d.models},
               {"motor", d.motor},
               {"propeller", d.propeller},
               {"diameter_in", d.diameter_in},
@@ -311,6 +312,7 @@ std::string coupled_summary(const CoupledReport& r) {
   }
   s += fmt::format("\nThe drone ({} for the design flight time; thesis Table 4.8)\n",
                    sizer_objective_text(r.spec.design_objective));
+  if (!d.models.empty()) row("models", d.models);
   row("motor", fmt::format("{} x {}", d.rotors, d.motor));
   row("propeller", fmt::format("{} ({:.1f} x {:.1f} in)", d.propeller, d.diameter_in, d.pitch_in));
   row("battery", fmt::format("{} {}S {:.0f} mAh ({:.0f} g)", d.battery, d.cells, d.capacity_mAh, d.battery_g));

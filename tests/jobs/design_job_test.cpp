@@ -165,6 +165,9 @@ TEST(DesignJob, TheOtherJobsRunFromTheLibrary) {
   EXPECT_EQ(coupled->status, CoupledStatus::kDesign) << coupled->message;
   EXPECT_EQ(coupled->report.loop.design.devices, 4);
   EXPECT_TRUE(coupled->to_json().contains("defaults"));
+  // The drone says which models flew it (the shipped thesis formulation states the thesis's).
+  EXPECT_EQ(coupled->to_json()["loop"]["drone"]["models"], "propulsion thesis, battery thesis");
+  EXPECT_NE(coupled->to_table().find("  models                  propulsion thesis, battery thesis"), std::string::npos);
 
   auto f = load_formulation(kSource + "/formulations/thesis-table-4-4.toml");
   ASSERT_TRUE(f);
