@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/units.hpp"
 #include "formulation/formulation.hpp"
 #include "physics/battery_model.hpp"
 #include "physics/rotor.hpp"
+#include "propulsion/flight_energy.hpp"
 #include "propulsion/motor_fit.hpp"
 #include "propulsion/power_bounds.hpp"
 
@@ -456,12 +459,37 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
         e.id = esc.id;
         e.mass_kg = esc.mass_g / 1000.0;
         e.max_current_a = esc.max_current_a > 0 ? esc.max_current_a : kUnlimited;
+        e.burst_stated = esc.burst_current_a.has_value();
+        e.burst_current_a = esc.burst_current_a.value_or(e.max_current_a);
         e.price = esc_price(esc, params.prices);
         e.cells_mask_any = all_cells;
         e.cells_mask_in_range = range_mask(p.cell_counts_, esc.min_cells, esc.max_cells);
         e.cells_lo = esc.min_cells;
         e.cells_hi = esc.max_cells;
         p.escs_.push_back(e);
+      }
+    }
+    // Burst ratings the take-off checks fall back on: said, not assumed.
+    if (params.limits.on(Constraint::kTakeoffEscCurrent)) {
+      std::vector<std::string> ids;
+      for (const auto& e : p.escs_) {
+        if (!e.burst_stated && std::isfinite(e.max_current_a)) ids.push_back(e.id);
+      }
+      if (!ids.empty()) {
+        p.notes_.push_back(fmt::format("takeoff_esc_current: {} ESC(s) state no burst_current_a; their continuous "
+                                       "max_current_a is used: {}",
+                                       ids.size(), fmt::join(ids, ", ")));
+      }
+    }
+    if (params.limits.on(Constraint::kTakeoffBatteryCurrent)) {
+      std::vector<std::string> names;
+      for (const auto& f : p.families_) {
+        if (!f.family.burst_discharge_c) names.push_back(f.family.name);
+      }
+      if (!names.empty()) {
+        p.notes_.push_back(fmt::format("takeoff_battery_current: battery line(s) {} have packs without "
+                                       "burst_discharge_c; the continuous C-rating is used",
+                                       fmt::join(names, ", ")));
       }
     }
     p.refresh();
@@ -579,6 +607,7 @@ void Problem::refresh() {
     }
     f.voltage_v = voltages[static_cast<std::size_t>(f.cell_index)];
     f.max_discharge_c = prm.max_discharge_c.value_or(f.family.max_discharge_c);
+    f.burst_discharge_c = std::max(f.max_discharge_c, f.family.burst_discharge_c.value_or(f.max_discharge_c));
     f.price_per_mAh = battery_price_per_mAh(f.family, prm.prices);
     f.capacity_min_mAh = prm.capacity_min_mAh;
     f.capacity_max_mAh = prm.capacity_max_mAh;
@@ -725,6 +754,9 @@ bool Problem::leaf_properties(const Leaf& leaf, DesignProperties<double>& out) c
   out.device_payload_kg = k * payload_per_device_kg_;
   out.cost_fixed_usd = n * (pr.price_usd + esc.price_usd) + frame_cost_usd();
   out.battery_usd_per_mAh = fam.price_per_mAh.usd;
+  out.gust_drag_n = gust_drag_n();
+  out.esc_burst_current_a = esc.burst_current_a;
+  out.battery_burst_discharge_c = fam.burst_discharge_c;
   return true;
 }
 
@@ -756,7 +788,40 @@ FlightLeaf Problem::flight_leaf(const Leaf& leaf, const DesignProperties<double>
     f.motor_current_share = c.motor_current_share;
     f.fixed_max_thrust_n = props.max_thrust_per_rotor_n;  // the catalogue's (or the pairing rule's)
   }
+  // Flight beyond hover (model/flight_model.hpp): the climb and drag work at the thesis's shaft
+  // share under its propulsion, else at the stated drive efficiency of propulsion/flight_energy.
+  f.takeoff = limits.on(Constraint::kTakeoffMotorCurrent) || limits.on(Constraint::kTakeoffEscCurrent) ||
+              limits.on(Constraint::kTakeoffBatteryCurrent);
+  f.climb_rate_m_s = fm.beyond.climb_rate_m_s;
+  f.wind = limits.on(Constraint::kMinWindFlightTime);
+  f.wind_m_s = fm.beyond.wind_m_s;
+  f.wind_drag_n = fm.beyond.drag_n(c.air_density_kg_m3, fm.beyond.wind_m_s);
+  f.profile_share = profile_share(leaf);
+  f.drive_efficiency = fm.propulsion == PropulsionKind::kMomentum ? c.motor_current_share : kAssumedDriveEfficiency;
   return f;
+}
+
+double Problem::profile_share(const Leaf& leaf) const {
+  const auto& c = params_.physics;
+  const double fallback = hover_profile_share(c.figure_of_merit);
+  const PairItem& pr = pairs_[static_cast<std::size_t>(leaf[kPairs])];
+  DesignProperties<double> props;
+  if (!leaf_properties(leaf, props) || !pr.propulsion) return fallback;
+  const SolveSetup s = leaf_setup(leaf);
+  const double cap = std::isfinite(s.capacity_max_mAh) ? 0.5 * (s.capacity_min_mAh + s.capacity_max_mAh) : s.capacity_min_mAh;
+  const double m = props.mass_fixed_kg + props.battery_intercept_kg + props.battery_slope_kg_per_mAh * cap;
+  auto p = pr.propulsion->power_curve_at(c.gravity_m_s2 * m / props.rotors, {c.air_density_kg_m3, 0.0});
+  if (!p || !(p->rpm > 0) || !(p->battery_power_w > 0)) return fallback;
+  const double tip_m_s = p->rpm * std::numbers::pi / 30.0 * pr.diameter_m / 2.0;
+  const double shaft_w = p->shaft_power_w > 0 ? p->shaft_power_w : kAssumedDriveEfficiency * p->battery_power_w;
+  return std::clamp(hover_profile_power_w(tip_m_s, pr.disk_area_m2, c.air_density_kg_m3, RotorProfile{}) / shaft_w, 0.0,
+                    0.6);
+}
+
+double Problem::gust_drag_n() const {
+  if (!params_.limits.on(Constraint::kGustThrustMargin)) return 0.0;
+  const auto& b = params_.flight.beyond;
+  return b.drag_n(params_.physics.air_density_kg_m3, b.wind_m_s + b.gust_m_s);
 }
 
 RelaxedSolution Problem::solve_leaf(const Leaf& leaf) const { return solve_leaf(leaf, setup_.limits); }

@@ -87,6 +87,8 @@ struct EscItem {
   std::string id;
   double mass_kg = 0;
   double max_current_a = kUnlimited;
+  double burst_current_a = kUnlimited;  // the stated burst rating, else max_current_a
+  bool burst_stated = false;
   Price price;
   unsigned cells_mask_any = 0, cells_mask_in_range = 0;
   int cells_lo = 0, cells_hi = 0;  // allowed cell range (0: not stated)
@@ -101,6 +103,7 @@ struct FamilyItem {
   // Derived:
   double voltage_v = 0;
   double max_discharge_c = 0;
+  double burst_discharge_c = 0;  // the family's burst C-rating when stated, else max_discharge_c
   Price price_per_mAh;
   double capacity_min_mAh = 0, capacity_max_mAh = kUnlimited;  // bounds, narrowed to the packs' range
 };
@@ -140,7 +143,16 @@ class Problem {
   const FlightModel& flight_model() const { return params_.flight; }
   // True when a leaf's continuous problem is the thesis's closed form (exact bracketing); else
   // leaves are solved by bnb/leaf_solve.hpp (certified, through the NLP layer).
-  bool closed_form() const { return params_.flight.closed_form(); }
+  // Constraints of flight beyond hover on (model/constraints.hpp is_beyond_hover) also take the
+  // leaves off the closed form.
+  bool closed_form() const { return params_.flight.closed_form() && !params_.limits.any_beyond_hover(); }
+  // Airframe drag at the wind + gust speed of [design.flight] (0 unless gust_thrust_margin is on).
+  double gust_drag_n() const;
+  // Profile share phi of the leaf's hover power in the take-off and wind constraints
+  // (model/flight_model.hpp): the profile power at its rotor's rpm (the model's, at the hover
+  // thrust of the middle of its capacity range) over its shaft power; the momentum rotor's
+  // hover_profile_share at the figure of merit when the model gives no rpm. One figure per leaf.
+  double profile_share(const Leaf& leaf) const;
   // Constants of the node relaxations (relaxed_solve and the node NLP at a Box): the problem's,
   // with figure of merit and motor current share 1 under the data and motor models (their
   // bound is stated as a disk area, relax_disk_area_m2) and the usable share scaled to the

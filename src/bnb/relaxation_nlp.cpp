@@ -63,6 +63,7 @@ bool RelaxationNlp::eval(std::span<const double> x, S* f, std::vector<S>* g) con
   p.device_payload_kg = props_.device_payload_kg;
   p.cost_fixed_usd = props_.cost_fixed_usd;
   p.battery_usd_per_mAh = props_.battery_usd_per_mAh;
+  p.gust_drag_n = props_.gust_drag_n;
   const auto s = design_state<S>(p, cap_mAh, payload, constants_, setup_.limits.thrust_factor_2to1());
   if (!(s.auw_kg.v > 0)) return false;
   if (f) *f = minimised_objective(setup_.objective, p, s, objective_scale_);

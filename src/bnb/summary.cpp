@@ -9,6 +9,7 @@
 #include "core/units.hpp"
 #include "physics/propulsion.hpp"
 #include "physics/sizing.hpp"
+#include "propulsion/flight_energy.hpp"
 
 namespace heliodrone::bnb {
 namespace {
@@ -218,6 +219,42 @@ bool check_at_model(const Problem& pb, const DesignPoint& d, double capacity_mAh
   s.motor_current_2to1_a = share * at_2to1->battery_power_w / end_v;
   s.payload_kg = payload_kg;
   s.cost_usd = out.cost_usd;
+  // Flight beyond hover (model/flight_model.hpp's formulas), from the items again.
+  props.gust_drag_n = pb.gust_drag_n();
+  props.esc_burst_current_a = esc.burst_current_a;
+  props.battery_burst_discharge_c = fam.burst_discharge_c;
+  const double weight = c.gravity_m_s2 * auw;
+  s.gust_thrust_n = std::hypot(weight, props.gust_drag_n);
+  s.battery_burst_current_a = fam.burst_discharge_c * capacity_ah;
+  const auto& b = fm.beyond;
+  const double phi = pb.profile_share(d.leaf);
+  const double eta = fm.propulsion == PropulsionKind::kMomentum ? c.motor_current_share : kAssumedDriveEfficiency;
+  const double rho = c.air_density_kg_m3;
+  if (lim.on(Constraint::kTakeoffMotorCurrent) || lim.on(Constraint::kTakeoffEscCurrent) ||
+      lim.on(Constraint::kTakeoffBatteryCurrent)) {
+    // Momentum climb on the induced share (T V_c + (1 - phi) P x), the profile share as in hover,
+    // the climb work at the drive efficiency.
+    const double climb_w = climb_shaft_power_w(thrust, pair.disk_area_m2, rho, (1 - phi) * hover->battery_power_w, 0.0,
+                                               b.climb_rate_m_s) +
+                           phi * hover->battery_power_w + thrust * b.climb_rate_m_s * (1.0 / eta - 1.0);
+    s.takeoff_motor_current_a = share * climb_w / end_v;
+    s.takeoff_battery_current_a = (n * climb_w + fm.extra_power_w()) / end_v;
+  }
+  if (lim.on(Constraint::kMinWindFlightTime)) {
+    const double dw = b.drag_n(rho, b.wind_m_s);
+    const double tw = std::hypot(weight, dw) / n;
+    auto at_wind = prop.power_curve_at(tw, air);
+    if (!at_wind) return fail(at_wind.error().message);
+    const double y = level_flight_induced_ratio(b.wind_m_s / hover_induced_velocity_m_s(tw, pair.disk_area_m2, rho));
+    const double wind_w = n * at_wind->battery_power_w * ((1 - phi) * y + phi) + dw * b.wind_m_s / eta + fm.extra_power_w();
+    if (fm.battery == BatteryKind::kThesis) {
+      s.wind_flight_time_s = c.depth_of_discharge * capacity_ah * 3600.0 * end_v / wind_w;
+    } else {
+      auto dis = constant_power_discharge(pb.lipo_pack(fam.family.cells, capacity_ah), wind_w);
+      if (!dis) return fail(dis.error().message);
+      s.wind_flight_time_s = dis->time_s;
+    }
+  }
   append_rows(pb, d, props, s, active_tolerance, out);
   return true;
 }

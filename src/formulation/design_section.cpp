@@ -46,6 +46,38 @@ void read_switch(const TomlTable& t, const ConstraintDef& def, ConstraintLimits&
   s.enabled = true;
 }
 
+// [design.flight]: the settings of the take-off, wind and gust constraints. Each is needed by a
+// constraint that is on and refused otherwise (a setting no constraint reads would be ignored).
+void read_flight_beyond_hover(const TomlTable& design, const ConstraintLimits& c, FlightBeyondHover& b) {
+  const bool takeoff = c.on(Constraint::kTakeoffMotorCurrent) || c.on(Constraint::kTakeoffEscCurrent) ||
+                       c.on(Constraint::kTakeoffBatteryCurrent);
+  const bool gust = c.on(Constraint::kGustThrustMargin);
+  const bool wind = c.on(Constraint::kMinWindFlightTime);
+  const auto t = design.table_or_empty("flight");
+  auto needed = [&](const char* key, bool used, const char* users, Range range, double& out) {
+    if (used) {
+      if (!t.contains(key)) {
+        design.fail("constraints", fmt::format("{} needs [design.flight] {}", users, key));
+      }
+      out = t.number(key, range);
+    } else if (t.contains(key)) {
+      t.fail(key, fmt::format("only used with {} on in [design.constraints]", users));
+    }
+  };
+  needed("climb_rate_m_s", takeoff, "takeoff_motor_current, takeoff_esc_current or takeoff_battery_current",
+         Range::left_open(0, 20), b.climb_rate_m_s);
+  needed("gust_m_s", gust, "gust_thrust_margin", Range::closed(0, 50), b.gust_m_s);
+  if (gust && !wind) {
+    b.wind_m_s = t.number_or("wind_m_s", 0.0, Range::closed(0, 50));  // the gust on calm air unless stated
+  } else {
+    needed("wind_m_s", wind, "min_wind_flight_time_min", Range::closed(0, 50), b.wind_m_s);
+  }
+  needed("frontal_area_m2", gust || wind, "gust_thrust_margin or min_wind_flight_time_min", Range::left_open(0, 100),
+         b.frontal_area_m2);
+  needed("drag_coefficient", gust || wind, "gust_thrust_margin or min_wind_flight_time_min", Range::left_open(0, 5),
+         b.drag_coefficient);
+}
+
 BatteryLine read_line(const TomlTable& t, const std::string& name) {
   BatteryLine l;
   l.name = name;
@@ -232,6 +264,7 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
     s.enabled = true;
     s.limit = table.number("required_flight_time_min", constraint_def(Constraint::kMinFlightTime).limit_range);
   }
+  read_flight_beyond_hover(table, c, d.flight.beyond);
   const auto& od = objective_def(d.objective);
   if (od.needs_flight_time && !c.on(Constraint::kMinFlightTime)) {
     table.fail("objective", fmt::format("{} needs required_flight_time_min", od.name));

@@ -182,6 +182,19 @@ std::vector<KeyDoc> make_table() {
       {"design.avionics_w", "number", "W", "20, 0 with [physics] propulsion = \"thesis\"", closed(0, 1e5),
        "flight controller, GNSS, radio and computers, at the battery all flight (research-physics.md: 10-25 W, "
        "unverified); the thesis model's 0.9 current share already holds them, hence its 0"},
+      {"design.flight", "table", "", "", kNone,
+       "flight beyond hover: settings of the take-off, wind and gust constraints of [design.constraints] "
+       "(model/flight_model.hpp); each key only with a constraint that uses it on"},
+      {"design.flight.climb_rate_m_s", "number", "m/s", "none: needed by the takeoff_* constraints", lo_open(0, 20),
+       "steady vertical climb rate of the take-off whose motor, ESC and pack currents the takeoff_* constraints check"},
+      {"design.flight.wind_m_s", "number", "m/s", "none with min_wind_flight_time_min; 0 with gust_thrust_margin alone",
+       closed(0, 50), "steady wind the drone holds position in (forward-flight power at that airspeed)"},
+      {"design.flight.gust_m_s", "number", "m/s", "none: needed by gust_thrust_margin", closed(0, 50),
+       "gust on top of the steady wind that gust_thrust_margin holds position in"},
+      {"design.flight.frontal_area_m2", "number", "m^2", "none: needed by gust_thrust_margin, min_wind_flight_time_min",
+       lo_open(0, 100), "airframe area facing the wind, with payload (FAST-UAV's DJI M600 case: 0.099 m^2)"},
+      {"design.flight.drag_coefficient", "number", "", "none: needed by gust_thrust_margin, min_wind_flight_time_min",
+       lo_open(0, 5), "drag coefficient on frontal_area_m2 (FAST-UAV's DJI M600 case: 0.5)"},
   };
   auto filter = [&](const char* domain, const char* what) {
     const std::string d = std::string("design.") + domain;

@@ -281,12 +281,15 @@ DesignJobResult DesignJob::run(const DesignJobOptions& options) const {
       // Bonmin's model is the thesis's closed form (bonmin/bonmin_solver.cpp): it would solve
       // another problem than the one the formulation states.
       r.call = {false, fmt::format("solver bonmin flies only the thesis models ([physics] propulsion = \"thesis\", "
-                                   "[design.batteries] model = \"thesis\", no avionics_w); this problem flies {}: "
-                                   "use bnb or enumerate",
-                                   fmt::format("propulsion {}, battery {}{}",
+                                   "[design.batteries] model = \"thesis\", no avionics_w) and hover constraints "
+                                   "(no take-off, wind or gust constraint); this problem flies {}: use bnb or enumerate",
+                                   fmt::format("propulsion {}, battery {}{}{}",
                                                propulsion_model_name(problem_.flight_model().propulsion),
                                                to_string(problem_.flight_model().battery),
-                                               problem_.flight_model().extra_power_w() > 0 ? ", avionics" : ""))};
+                                               problem_.flight_model().extra_power_w() > 0 ? ", avionics" : "",
+                                               problem_.parameters().limits.any_beyond_hover()
+                                                   ? ", constraints beyond hover"
+                                                   : ""))};
       return r;
     }
     r.summary = bnb::solve_with_bonmin(problem_, so);

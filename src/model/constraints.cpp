@@ -47,6 +47,27 @@ const std::array<ConstraintDef, kNumConstraints> kTable = {{
      "full-throttle thrust of all rotors over the weight, as thrust_to_weight but without moving the point where "
      "the motor and ESC currents are checked (the thrust-margin axis of `heliodrone pareto`); off unless a limit "
      "is given"},
+    {Constraint::kTakeoffMotorCurrent, "takeoff_motor_current", Sense::kAtMost, "share of rating", true, false, kNaN,
+     Range::left_open(0, 10),
+     "motor current in the steady take-off climb at [design.flight] climb_rate_m_s (end-of-flight voltage) over "
+     "the motor's stated maximum current; off unless a limit is given"},
+    {Constraint::kTakeoffEscCurrent, "takeoff_esc_current", Sense::kAtMost, "share of rating", true, false, kNaN,
+     Range::left_open(0, 10),
+     "motor current in the take-off climb over the ESC's burst rating (burst_current_a; the continuous "
+     "max_current_a for an ESC that states none, listed in the notes); off unless a limit is given"},
+    {Constraint::kTakeoffBatteryCurrent, "takeoff_battery_current", Sense::kAtLeast, "ratio", true, false, kNaN,
+     Range::closed(1, 10),
+     "the pack's burst current (burst_discharge_c x capacity; the continuous C-rating for a battery line whose "
+     "packs do not all state one, listed in the notes) over the current drawn in the take-off climb; off unless "
+     "a limit is given"},
+    {Constraint::kGustThrustMargin, "gust_thrust_margin", Sense::kAtLeast, "ratio", true, false, kNaN,
+     Range::closed(1, 1000),
+     "full-throttle thrust of all rotors over the thrust that holds position in the steady wind plus a gust "
+     "(sqrt(W^2 + D^2), D the airframe drag at [design.flight] wind_m_s + gust_m_s); off unless a limit is given"},
+    {Constraint::kMinWindFlightTime, "min_wind_flight_time_min", Sense::kAtLeast, "min", true, false, kNaN,
+     Range::left_open(0, 1e5),
+     "flight time holding position in the steady wind [design.flight] wind_m_s (forward-flight power at that "
+     "airspeed); the flight-time objective stays the calm hover's; off unless a limit is given"},
 }};
 
 }  // namespace
@@ -154,6 +175,21 @@ void reduce_constraint(Constraint c, const DesignProperties<double>& p, double l
         mass_cap(p.rotors * p.max_thrust_per_rotor_n / (in.gravity_m_s2 * limit));
       }
       break;
+    case Constraint::kGustThrustMargin:
+      // n T_max >= L sqrt((g m)^2 + D^2)  <=>  g m <= sqrt((n T_max / L)^2 - D^2).
+      if (std::isfinite(p.max_thrust_per_rotor_n)) {
+        const double room = p.rotors * p.max_thrust_per_rotor_n / limit;
+        if (room < p.gust_drag_n) {
+          r.infeasible = true;
+        } else {
+          mass_cap(std::sqrt(room * room - p.gust_drag_n * p.gust_drag_n) / in.gravity_m_s2);
+        }
+      }
+      break;
+    case Constraint::kTakeoffMotorCurrent:
+    case Constraint::kTakeoffEscCurrent:
+    case Constraint::kTakeoffBatteryCurrent:
+    case Constraint::kMinWindFlightTime: break;  // left out of the closed form (needs_flight_state)
   }
 }
 

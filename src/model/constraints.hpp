@@ -43,8 +43,29 @@ enum class Constraint {
   kMaxEmptyMass,       // all-up mass without the payload <= limit [g]
   kMinThrustMargin,    // full-throttle thrust over weight >= limit [ratio]; unlike thrust_to_weight it does
                        // not move the "2:1 point" of the current checks (a Pareto axis, not a design rule)
+  // Flight beyond hover (issue 12 item 4; off unless a formulation asks; settings in
+  // [design.flight], model/flight_model.hpp FlightBeyondHover):
+  kTakeoffMotorCurrent,   // motor current in the take-off climb over the motor's rating <= limit
+  kTakeoffEscCurrent,     // the same over the ESC's burst rating (continuous when none is stated) <= limit
+  kTakeoffBatteryCurrent, // burst C-rating x capacity over the pack current in the climb >= limit
+  kGustThrustMargin,      // full-throttle thrust over the thrust to hold position in wind + gust >= limit
+  kMinWindFlightTime,     // flight time holding position in the steady wind >= limit [min]
 };
-inline constexpr int kNumConstraints = 13;
+inline constexpr int kNumConstraints = 18;
+
+// The constraints of flight beyond hover. With any of them on, a leaf is solved by the certified
+// leaf solve (bnb/leaf_solve.hpp) on the flight model's state (model/flight_model.hpp), also
+// under the thesis models, so the closed-form-only tools (Bonmin, sensitivity, Pareto) refuse
+// the problem instead of dropping them. needs_flight_state: the take-off and wind ones, whose
+// values the thesis's design_state does not have; the node relaxations leave them out (a
+// relaxation with fewer constraints still bounds every leaf below it). The gust margin is kept
+// in the node relaxations, as the mass cap it is (reduce_constraint).
+inline bool is_beyond_hover(Constraint c) {
+  return c == Constraint::kTakeoffMotorCurrent || c == Constraint::kTakeoffEscCurrent ||
+         c == Constraint::kTakeoffBatteryCurrent || c == Constraint::kMinWindFlightTime ||
+         c == Constraint::kGustThrustMargin;
+}
+inline bool needs_flight_state(Constraint c) { return is_beyond_hover(c) && c != Constraint::kGustThrustMargin; }
 
 enum class Sense { kAtLeast, kAtMost };
 const char* to_string(Sense s);  // ">=", "<="
@@ -87,6 +108,13 @@ class ConstraintLimits {
   // Thrust over hover thrust at the "2:1 point" where the motor and ESC currents are checked:
   // the thrust-ratio limit, also when the thrust-ratio check itself is off.
   double thrust_factor_2to1() const;
+  // True when a constraint of flight beyond hover is on (is_beyond_hover).
+  bool any_beyond_hover() const {
+    for (int i = 0; i < kNumConstraints; ++i) {
+      if (s_[static_cast<std::size_t>(i)].enabled && is_beyond_hover(static_cast<Constraint>(i))) return true;
+    }
+    return false;
+  }
   bool operator==(const ConstraintLimits& o) const;
 
  private:
@@ -114,6 +142,9 @@ bool applies(Constraint c, const DesignProperties<T>& p) {
     case Constraint::kMotorCurrent2to1: return finite(p.motor_max_current_a);
     case Constraint::kEscCurrentHover:
     case Constraint::kEscCurrent2to1: return finite(p.esc_max_current_a);
+    case Constraint::kTakeoffMotorCurrent: return finite(p.motor_max_current_a);
+    case Constraint::kTakeoffEscCurrent: return finite(p.esc_burst_current_a);
+    case Constraint::kGustThrustMargin: return finite(p.max_thrust_per_rotor_n);
     case Constraint::kCellVoltage: return false;
     default: return true;
   }
@@ -136,6 +167,11 @@ T constraint_value(Constraint c, const DesignProperties<T>& p, const DesignState
     case Constraint::kMinPayload: return s.payload_kg * 1000.0;
     case Constraint::kMaxEmptyMass: return (s.auw_kg - s.payload_kg) * 1000.0;
     case Constraint::kMinThrustMargin: return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
+    case Constraint::kTakeoffMotorCurrent: return s.takeoff_motor_current_a / p.motor_max_current_a;
+    case Constraint::kTakeoffEscCurrent: return s.takeoff_motor_current_a / p.esc_burst_current_a;
+    case Constraint::kTakeoffBatteryCurrent: return s.battery_burst_current_a / s.takeoff_battery_current_a;
+    case Constraint::kGustThrustMargin: return p.rotors * p.max_thrust_per_rotor_n / s.gust_thrust_n;
+    case Constraint::kMinWindFlightTime: return s.wind_flight_time_s / 60.0;
   }
   return T(0.0);
 }
@@ -166,17 +202,31 @@ T constraint_row(Constraint c, const DesignProperties<T>& p, const DesignState<T
     case Constraint::kMaxEmptyMass: return (s.auw_kg - s.payload_kg - limit / 1000.0) / scale.mass_kg;
     case Constraint::kMinThrustMargin:
       return (limit * s.thrust_per_rotor_n - p.max_thrust_per_rotor_n) * p.rotors / (9.81 * scale.mass_kg);
+    case Constraint::kTakeoffMotorCurrent:
+      return (s.takeoff_motor_current_a - limit * p.motor_max_current_a) / scale.current_a;
+    case Constraint::kTakeoffEscCurrent:
+      return (s.takeoff_motor_current_a - limit * p.esc_burst_current_a) / scale.current_a;
+    case Constraint::kTakeoffBatteryCurrent:
+      return (limit * s.takeoff_battery_current_a - s.battery_burst_current_a) / scale.current_a;
+    case Constraint::kGustThrustMargin:
+      // sqrt(W^2 + D^2) is convex in the mass.
+      return (limit * s.gust_thrust_n - p.rotors * p.max_thrust_per_rotor_n) / (9.81 * scale.mass_kg);
+    case Constraint::kMinWindFlightTime:
+      return (60.0 * limit * s.battery_current_a - s.wind_flight_time_s * s.battery_current_a) / (scale.current_a * 60.0);
   }
   return T(0.0);
 }
 
 // The rows of every enabled constraint that applies, in table order (`kinds` gets each row's
-// constraint). The NLPs (node relaxations, Bonmin) build their constraint vectors with this.
+// constraint). The NLPs (node relaxations, Bonmin) build their constraint vectors with this;
+// their state is the thesis's design_state, which has no take-off or wind fields, so those
+// constraints are left out (needs_flight_state; Bonmin refuses problems that have them on).
 template <class T>
 void append_constraint_rows(const DesignProperties<T>& p, const DesignState<T>& s, const ConstraintLimits& limits,
                             const ConstraintScales& scale, std::vector<T>& rows, std::vector<Constraint>* kinds) {
   for (const auto& d : constraint_table()) {
     if (!limits.on(d.id) || d.id == Constraint::kCellVoltage || !applies(d.id, p)) continue;
+    if (needs_flight_state(d.id)) continue;
     rows.push_back(constraint_row<T>(d.id, p, s, limits.limit(d.id), scale));
     if (kinds) kinds->push_back(d.id);
   }
@@ -203,6 +253,8 @@ struct ReductionInputs {
   double depth_of_discharge = 1;
   double gravity_m_s2 = 9.81;
 };
+// The take-off and wind constraints reduce to nothing here (left out of the node relaxations:
+// see needs_flight_state); the gust margin to the mass cap g m <= sqrt((n T_max / L)^2 - D^2).
 
 void reduce_constraint(Constraint c, const DesignProperties<double>& p, double limit, const ReductionInputs& in,
                        ReducedLimits& r);

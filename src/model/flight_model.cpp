@@ -63,6 +63,9 @@ FlightPoint<double> optimistic_point(const FlightLeaf& leaf, double cap_lo_mAh, 
                                        : detail::pack_at(leaf, out.power_w).time_s_per_ah;
   s.flight_time_s = per_ah * cap_hi_mAh * 1e-3;
   s.battery_max_current_a = p.battery_max_discharge_c * cap_hi_mAh * 1e-3;
+  s.battery_burst_current_a = p.battery_burst_discharge_c * cap_hi_mAh * 1e-3;
+  // The wind time per Ah is at its best at the lightest point, like the hover's.
+  if (leaf.wind) s.wind_flight_time_s = out.wind_time_s_per_ah * cap_hi_mAh * 1e-3;
   s.payload_kg = p.device_payload_kg + x_hi_kg;
   return out;  // cost stays at cap_lo, mass and currents at (cap_lo, x_lo)
 }

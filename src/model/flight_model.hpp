@@ -34,12 +34,34 @@
 // field of the state is at its best end at the lightest mass (C_lo, x_lo) except the capacity's
 // own effects (C-rating x C_hi, t = C_hi h(P(m_lo)), cost at C_lo, payload at x_hi), and every
 // constraint value and objective of the tables is monotone in each field.
+//
+// Flight beyond hover (the take-off, wind and gust constraints of model/constraints.hpp, settings
+// FlightBeyondHover; physics/forward_flight.hpp). Per rotor, from the model's battery-side hover
+// power P_r(T) with a fixed profile share phi of it (hover_profile_share at the problem's figure
+// of merit: 0.161 at 0.6) and momentum theory on the induced rest:
+//   take-off climb at V_c (thrust T = W / n):  P_c = P_r(T) ((1 - phi) x + phi) + T V_c / eta,
+//       x = sqrt(r^2/4 + 1) - r/2, r = V_c / v_h(T)    (climb_shaft_power_w on the induced part);
+//       its motor current s P_c / V_end (the same end-of-flight voltage as the hover currents:
+//       the climb's own extra sag R dI is not counted), pack current (n P_c + extra) / V_end;
+//   holding position in a steady wind V (airframe drag D = 0.5 rho V^2 C_D S, thrust
+//       T_w = sqrt(W^2 + D^2) / n):  P_w = P_r(T_w) ((1 - phi) y + phi) + D V / (n eta),
+//       y = level_flight_induced_ratio(V / v_h(T_w)) (the small-tilt root: at least Glauert's with
+//       the disk tilt, so never optimistic); profile growth (1 + 4.65 mu^2) is left out (under
+//       1 % of the power at mu <= 0.1, i.e. a wind up to about 15 m/s on these rotors);
+//       its flight time C h(n P_w + extra) by the same pack model as the hover's;
+//   gust: all rotors' full-throttle thrust against sqrt(W^2 + D(V + G)^2).
+// eta turns the climb and drag work into battery power: the thesis's shaft share (0.9) under the
+// thesis propulsion, kAssumedDriveEfficiency (0.8) under data and motor. Monotone in the mass,
+// so optimistic_point's lightest point bounds them too: v_h rises with T, so r and V / v_h fall
+// and x, y rise; P_r, T and T_w rise; V_end does not. Tested against flight_energy's full model
+// (profile split from the rotor's rpm) in tests/model/flight_beyond_hover_test.cpp.
 
 #include <optional>
 #include <string>
 
 #include "../core/dual.hpp"
 #include "../physics/battery_model.hpp"
+#include "../physics/forward_flight.hpp"
 #include "../physics/propulsion.hpp"
 #include "../propulsion/propulsion_factory.hpp"
 #include "design_model.hpp"
@@ -51,6 +73,19 @@ const char* to_string(BatteryKind kind);  // "thesis", "lipo"
 
 // The [physics] propulsion names: "thesis", "data", "motor" ("momentum" is read as "thesis").
 const char* propulsion_model_name(PropulsionKind kind);
+
+// Settings of flight beyond hover ([design.flight]); read only by the constraints that use them.
+struct FlightBeyondHover {
+  double climb_rate_m_s = 0;     // take-off climb (take-off constraints)
+  double wind_m_s = 0;           // steady wind the drone holds position in
+  double gust_m_s = 0;           // on top of the wind (gust margin)
+  double frontal_area_m2 = 0;    // airframe drag: 0.5 rho V^2 C_D S
+  double drag_coefficient = 0;
+  double drag_n(double density_kg_m3, double speed_m_s) const {
+    return 0.5 * density_kg_m3 * speed_m_s * speed_m_s * drag_coefficient * frontal_area_m2;
+  }
+  bool operator==(const FlightBeyondHover&) const = default;
+};
 
 // The models a design problem is evaluated with and their settings. The struct's defaults are
 // the thesis's (the library's behaviour before issue 12); a formulation that does not say takes
@@ -64,6 +99,7 @@ struct FlightModel {
   double cutoff_cell_voltage_v = 3.3;  // lipo, loaded
   double esc_efficiency = 0.95;        // motor model (and its fit): structure
   double max_duty = 1.0;               // motor model: share of the bus voltage at full throttle
+  FlightBeyondHover beyond;
 
   // True when a leaf's continuous problem is the thesis's closed form (bracketing is exact).
   bool closed_form() const {
@@ -94,6 +130,13 @@ struct FlightLeaf {
   // density; the pairing rule's), or the model's at the end-of-flight voltage when absent.
   // kUnlimited when unknown.
   std::optional<double> fixed_max_thrust_n;
+  // Flight beyond hover (file comment); off unless a constraint needs them.
+  bool takeoff = false;
+  double climb_rate_m_s = 0;
+  bool wind = false;
+  double wind_m_s = 0, wind_drag_n = 0;
+  double profile_share = 0;    // phi
+  double drive_efficiency = 0.9;  // eta
 };
 
 template <class S>
@@ -104,6 +147,7 @@ struct FlightPoint {
   DesignState<S> state;
   S power_w = 0;            // at the battery terminals
   S end_voltage_v = 0;      // loaded, at the end of the flight
+  S wind_time_s_per_ah = 0; // holding position in the wind (FlightLeaf::wind)
 };
 
 namespace detail {
@@ -128,6 +172,9 @@ DesignProperties<S> promote(const DesignProperties<double>& p) {
   q.device_payload_kg = p.device_payload_kg;
   q.cost_fixed_usd = p.cost_fixed_usd;
   q.battery_usd_per_mAh = p.battery_usd_per_mAh;
+  q.gust_drag_n = p.gust_drag_n;
+  q.esc_burst_current_a = p.esc_burst_current_a;
+  q.battery_burst_discharge_c = p.battery_burst_discharge_c;
   return q;
 }
 
@@ -191,6 +238,39 @@ FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const
   s.motor_current_2to1_a = leaf.motor_current_share * rotor_2to1_w / end_v;
   s.payload_kg = p.device_payload_kg + extra_payload_kg;
   s.cost_usd = p.cost_fixed_usd + p.battery_usd_per_mAh * capacity_mAh;
+  // Flight beyond hover (file comment).
+  using std::sqrt;
+  const double rho = leaf.air_density_kg_m3, phi = leaf.profile_share, eta = leaf.drive_efficiency;
+  const S weight = leaf.gravity_m_s2 * m;
+  s.gust_thrust_n = sqrt(weight * weight + p.gust_drag_n * p.gust_drag_n);
+  s.battery_burst_current_a = p.battery_burst_discharge_c * capacity_mAh * 1e-3;
+  if (leaf.takeoff) {
+    const double vc = leaf.climb_rate_m_s;
+    const S r = vc / sqrt(thrust / (2.0 * rho * p.disk_area_m2));
+    const S x = sqrt(r * r / 4.0 + 1.0) - r / 2.0;
+    const S climb_w = rotor_w * ((1.0 - phi) * x + phi) + thrust * vc / eta;
+    s.takeoff_motor_current_a = leaf.motor_current_share * climb_w / end_v;
+    s.takeoff_battery_current_a = (n * climb_w + leaf.extra_power_w) / end_v;
+  }
+  if (leaf.wind) {
+    const double d = leaf.wind_drag_n, v = leaf.wind_m_s;
+    const S t_w = sqrt(weight * weight + d * d) / n;
+    auto at_wind = leaf.propulsion->power_curve_at(value_of(t_w), air);
+    if (!at_wind) {
+      out.why = at_wind.error().message;
+      return out;
+    }
+    const S rotor_wind_w = lift(t_w, at_wind->battery_power_w, at_wind->dpower_w_per_n);
+    const S y = level_flight_induced_ratio(v / sqrt(t_w / (2.0 * rho * p.disk_area_m2)));
+    const S wind_w = n * rotor_wind_w * ((1.0 - phi) * y + phi) + d * v / eta + leaf.extra_power_w;
+    const auto wind_pack = detail::pack_at(leaf, value_of(wind_w));
+    if (!wind_pack.ok) {
+      out.why = wind_pack.why;
+      return out;
+    }
+    out.wind_time_s_per_ah = lift(wind_w, wind_pack.time_s_per_ah, wind_pack.dtime);
+    s.wind_flight_time_s = out.wind_time_s_per_ah * capacity_mAh * 1e-3;
+  }
   out.power_w = power;
   out.end_voltage_v = end_v;
   out.ok = true;

@@ -24,6 +24,7 @@ Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
   const double n = static_cast<double>(packs.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   double c_min = std::numeric_limits<double>::infinity();
+  double burst_min = std::numeric_limits<double>::infinity();  // 0 once a pack states none
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
   double price_sum = 0;
   int priced = 0;
@@ -33,6 +34,7 @@ Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
     sxx += p.capacity_mAh * p.capacity_mAh;
     sxy += p.capacity_mAh * p.mass_g;
     c_min = std::min(c_min, p.max_discharge_c);
+    burst_min = p.burst_discharge_c > 0 ? std::min(burst_min, p.burst_discharge_c) : 0.0;
     lo = std::min(lo, p.capacity_mAh);
     hi = std::max(hi, p.capacity_mAh);
     if (p.price_usd > 0) {
@@ -59,6 +61,7 @@ Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
                  {}};
   }
   f.max_discharge_c = c_min;
+  if (burst_min > 0) f.burst_discharge_c = std::max(burst_min, c_min);
   f.price_usd_per_mAh = priced ? price_sum / priced : 0.0;
   f.min_capacity_mAh = lo;
   f.max_capacity_mAh = hi;

@@ -2,6 +2,7 @@
 // Battery models: a family of LiPo packs of one cell count whose mass is a straight line in
 // capacity (fitted to catalogue packs, or the thesis's 12S line), with a C-rating.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct BatteryFamily {
   double intercept_g = 0;        // pack mass at zero capacity
   double slope_g_per_mAh = 0;    // added mass per mAh
   double max_discharge_c = 25;   // continuous C-rating
+  std::optional<double> burst_discharge_c;  // the lowest burst C-rating of its packs, when every pack states one
   double price_usd_per_mAh = 0;  // 0 when unknown
   double min_capacity_mAh = 0;   // range of the packs the line was fitted to (0: unbounded)
   double max_capacity_mAh = 0;
@@ -34,6 +36,7 @@ struct PackPoint {
   double mass_g = 0;
   double max_discharge_c = 0;
   double price_usd = 0;  // 0 when unknown
+  double burst_discharge_c = 0;  // 0 when not stated
 };
 
 // Least-squares line of mass against capacity. Fails with fewer than two packs of distinct

@@ -35,6 +35,18 @@ struct RotorProfile {
   double advance_ratio_factor = 4.65;  // K in (1 + K mu^2) (Johnson; Leishman 4.5-4.7, 3 simple BET)
 };
 
+// Thrust coefficient C_T = T / (rho A (Omega R)^2) of the thesis's blade-element solution, used
+// for the tip speed when a model states no rpm (only the profile share depends on it).
+inline constexpr double kHoverThrustCoefficient = 0.0104;
+
+// Profile share P0 / P_h of the hover shaft power of a rotor at C_T kHoverThrustCoefficient with
+// figure of merit `figure_of_merit` (P_h = T v_h / M): sqrt(2) M sigma Cd0 / (8 C_T^1.5), the
+// same at every thrust (tip speed goes as sqrt(T)). 0.161 at M = 0.6 with the default profile.
+inline double hover_profile_share(double figure_of_merit, const RotorProfile& p = {}) {
+  return std::sqrt(2.0) * figure_of_merit * p.solidity * p.profile_drag_coefficient /
+         (8.0 * std::pow(kHoverThrustCoefficient, 1.5));
+}
+
 // Hover induced velocity [m/s]: sqrt(T / (2 rho A)).
 template <class T>
 T hover_induced_velocity_m_s(const T& thrust_n, const T& disk_area_m2, const T& density_kg_m3) {

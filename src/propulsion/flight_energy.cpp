@@ -10,8 +10,6 @@
 namespace heliodrone {
 namespace {
 
-constexpr double kAssumedDriveEfficiency = 0.8;  // shaft / battery-side power when a model does not know
-
 Expected<double> hover_shaft(const RotorPower& p) {
   return p.shaft_power_w > 0 ? p.shaft_power_w : kAssumedDriveEfficiency * p.battery_power_w;
 }
@@ -20,7 +18,7 @@ Expected<double> hover_shaft(const RotorPower& p) {
 // the thesis's blade-element solution) - only the profile share of power depends on it.
 double tip_speed(const RotorPower& p, double thrust_n, double diameter_m, double rho) {
   if (p.rpm > 0) return p.rpm * std::numbers::pi / 30.0 * diameter_m / 2;
-  return std::sqrt(thrust_n / (0.0104 * rho * disk_area_m2(diameter_m)));
+  return std::sqrt(thrust_n / (kHoverThrustCoefficient * rho * disk_area_m2(diameter_m)));
 }
 
 Error bad(const std::string& message) { return Error{ErrorCode::kInvalidInput, message, {}}; }

@@ -25,6 +25,10 @@
 
 namespace heliodrone {
 
+// Shaft over battery-side power when a model does not know its own (motor x ESC efficiency at
+// hover; the stated assumption of the file comment).
+inline constexpr double kAssumedDriveEfficiency = 0.8;
+
 struct FlightDrone {
   double mass_kg = 0;      // all-up mass on this leg
   int rotors = 4;

@@ -30,6 +30,7 @@ DesignProperties<double> some_properties(std::mt19937_64& rng) {
   p.device_payload_kg = u(1, 4);
   p.cost_fixed_usd = u(500, 2000);
   p.battery_usd_per_mAh = u(0.01, 0.05);
+  p.gust_drag_n = u(0, 40);
   return p;
 }
 
@@ -68,7 +69,9 @@ TEST(ConstraintTable, RowSignValueAndReductionAgreeForEveryConstraint) {
     const double cap = u(2000, 40000), pay = u(0, 3);
     const auto s = design_state<double>(p, cap, pay, c, 2.0);
     for (const auto& d : constraint_table()) {
-      if (!d.has_limit || !applies(d.id, p)) continue;
+      // The take-off and wind constraints need the flight model's state (design_state has none):
+      // tests/model/flight_beyond_hover_test.cpp and tests/bnb/beyond_hover_test.cpp.
+      if (!d.has_limit || !applies(d.id, p) || needs_flight_state(d.id)) continue;
       const double value = constraint_value(d.id, p, s);
       // A limit on either side of the value.
       for (double f : {0.97, 1.03}) {
@@ -113,10 +116,11 @@ TEST(ConstraintTable, RowDerivativesAreExact) {
     p.device_payload_kg = pd.device_payload_kg;
     p.cost_fixed_usd = pd.cost_fixed_usd;
     p.battery_usd_per_mAh = pd.battery_usd_per_mAh;
+    p.gust_drag_n = pd.gust_drag_n;
     const double cap = 15000, pay = 1.0;
     const auto s = design_state<D>(p, D::variable(cap, 0), D::variable(pay, 1), c, 2.0);
     for (const auto& d : constraint_table()) {
-      if (!d.has_limit) continue;
+      if (!d.has_limit || needs_flight_state(d.id)) continue;
       const double limit = 1.1;
       const D row = constraint_row<D>(d.id, p, s, limit, ConstraintScales{});
       for (int j = 0; j < 2; ++j) {
