@@ -95,7 +95,15 @@ PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones
   p.water_per_device_l = water_l;
   p.drones = drones;
   p.charging = flight_time_min > 0;
-  if (p.charging) p.energy = EnergyModel::from_flight_time(flight_time_min, path_.energy.charge_rate_c);
+  if (p.charging) {
+    p.energy = EnergyModel::from_flight_time(flight_time_min, path_.energy.charge_rate_c);
+    // [path] energy = "legs": the phases keep the [path.legs] drone's multiples of hover power.
+    p.energy.charge = path_.energy.charge;
+    p.energy.climb_factor_loaded = path_.energy.climb_factor_loaded;
+    p.energy.climb_factor_empty = path_.energy.climb_factor_empty;
+    p.energy.cruise_factor_loaded = path_.energy.cruise_factor_loaded;
+    p.energy.cruise_factor_empty = path_.energy.cruise_factor_empty;
+  }
   p.stations = this->stations(stations);
   p.station_count = static_cast<int>(p.stations.size());
   p.order = order_for(devices, water_l, stations);

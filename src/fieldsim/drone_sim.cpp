@@ -82,13 +82,26 @@ double DroneSim::power(int carrying) const {
   return carrying >= 0 ? p_.energy.hover_power_loaded_w : p_.energy.hover_power_empty_w;
 }
 
+double DroneSim::climb_power(int carrying) const {
+  return power(carrying) * (carrying >= 0 ? p_.energy.climb_factor_loaded : p_.energy.climb_factor_empty);
+}
+
+double DroneSim::cruise_power(int carrying) const {
+  return power(carrying) * (carrying >= 0 ? p_.energy.cruise_factor_loaded : p_.energy.cruise_factor_empty);
+}
+
 double DroneSim::hop_time(const Point2& a, const Point2& b) const {
   const double d = distance_m(a, b);
   return d < kEps ? 0.0 : p_.takeoff_s + d / p_.speed_m_s + p_.landing_s;
 }
 
 double DroneSim::hop_energy(const Point2& a, const Point2& b, int carrying) const {
-  return hop_time(a, b) * power(carrying);
+  // kHover: the thesis's arithmetic, to the last bit (its shipped figures stay as they were).
+  if (p_.energy.charge == EnergyCharge::kHover) return hop_time(a, b) * power(carrying);
+  const double d = distance_m(a, b);
+  if (d < kEps) return 0.0;
+  return p_.takeoff_s * climb_power(carrying) + d / p_.speed_m_s * cruise_power(carrying) +
+         p_.landing_s * power(carrying);
 }
 
 double DroneSim::need_l(int mirror) const { return p_.water_l_per_m2 * field_.heliostats[mirror].area_m2; }
@@ -199,20 +212,25 @@ void DroneSim::hop(const Point2& to, LegKind leg, int carrying) {
   if (d < kEps) return;
   const double pw = power(carrying);
   const double fly = d / p_.speed_m_s;
+  // kHover: hover power on every airborne second (the thesis); kLegs: each phase at its own.
+  const bool legs = p_.energy.charge == EnergyCharge::kLegs;
+  const double takeoff_j = p_.takeoff_s * (legs ? climb_power(carrying) : pw),
+               fly_j = fly * (legs ? cruise_power(carrying) : pw),
+               landing_j = p_.landing_s * pw;
   if (p_.record_timeline) {
     PathEvent e{t_, p_.takeoff_s, 0, EventKind::kTakeOff, leg, carrying, -1, pos_, pos_};
-    e.energy_j = p_.takeoff_s * pw;
+    e.energy_j = takeoff_j;
     record(e);
     e = PathEvent{t_ + p_.takeoff_s, fly, 0, EventKind::kFlight, leg, carrying, -1, pos_, to};
-    e.energy_j = fly * pw;
+    e.energy_j = fly_j;
     record(e);
     e = PathEvent{t_ + p_.takeoff_s + fly, p_.landing_s, 0, EventKind::kLanding, leg, carrying, -1, to, to};
-    e.energy_j = p_.landing_s * pw;
+    e.energy_j = landing_j;
     record(e);
   }
   const double dt = p_.takeoff_s + fly + p_.landing_s;
   t_ += dt;
-  used_j_ += dt * pw;
+  used_j_ += p_.energy.charge == EnergyCharge::kHover ? dt * pw : takeoff_j + fly_j + landing_j;
   sum_.airborne_s += dt;
   sum_.airborne_per_day_s[day_] += dt;
   sum_.distance_m += d;

@@ -59,7 +59,9 @@ class DroneSim {
   };
   using Stops = std::vector<std::pair<Point2, int>>;  // where to, carrying which device (-1 none)
 
-  double power(int carrying) const;
+  double power(int carrying) const;  // hover
+  double climb_power(int carrying) const;   // take-off
+  double cruise_power(int carrying) const;  // level flight
   double hop_time(const Point2& a, const Point2& b) const;
   double hop_energy(const Point2& a, const Point2& b, int carrying) const;
   double need_l(int mirror) const;

@@ -24,8 +24,11 @@
 //    inside the field; every refill and charge goes to the nearest one;
 //  - the work is spread over the cleaning period's days; each day starts at the station with
 //    a battery charged overnight and ends when the drone is back there;
-//  - with charging on, energy is drawn at the hover power on every airborne second; before a
-//    relocation the drone checks it can do it and still reach the station (or cart), else it
+//  - with charging on, energy is drawn at the hover power on every airborne second (the thesis's
+//    assumption, EnergyCharge::kHover), or leg by leg (kLegs): take-offs at the climb power to
+//    the cruise height, flights at the forward-flight power at the path's speed, landings at
+//    hover power (EnergyModel's factors, propulsion/flight_energy.hpp leg_power_factors); before
+//    a relocation the drone checks it can do it and still reach the station (or cart), else it
 //    goes to charge first, at `charge_rate_c` (1 C: a full charge takes 1 h).
 
 #include <map>
@@ -56,11 +59,20 @@ VisitOrder visit_order_from_string(std::string_view text);
 
 // The drone's battery, for runs with charging. Either hover power and usable battery energy,
 // or a flight-time budget (then energy is counted in seconds of hover at the loaded power).
+enum class EnergyCharge { kHover, kLegs };
+const char* to_string(EnergyCharge e);  // "hover", "legs"
+
 struct EnergyModel {
   double hover_power_loaded_w = 1.0;  // electrical power at hover carrying a device + water
   double hover_power_empty_w = 1.0;   // without a device (set equal to loaded to be conservative)
   double battery_energy_j = 2400.0;   // usable energy between charges
   double charge_rate_c = 1.0;         // 1 C: a full charge in one hour
+  // How airborne time is charged. kLegs: each phase at its power, as a multiple of the hover
+  // power with or without a device (1 under kHover): take-off (the climb to the cruise height
+  // in takeoff_s) and flight (level at speed_m_s); landings are at hover power.
+  EnergyCharge charge = EnergyCharge::kHover;
+  double climb_factor_loaded = 1, climb_factor_empty = 1;
+  double cruise_factor_loaded = 1, cruise_factor_empty = 1;
 
   // A budget of `minutes` of hover at the loaded power (what the sizing model's flight time is).
   static EnergyModel from_flight_time(double minutes, double charge_rate_c = 1.0);

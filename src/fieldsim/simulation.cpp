@@ -20,6 +20,8 @@ void require(bool ok, const char* field, const std::string& message) {
 
 }  // namespace
 
+const char* to_string(EnergyCharge e) { return e == EnergyCharge::kLegs ? "legs" : "hover"; }
+
 EnergyModel EnergyModel::from_flight_time(double minutes, double charge_rate_c) {
   EnergyModel m;
   m.hover_power_loaded_w = 1.0;
@@ -66,6 +68,10 @@ void PathParams::validate() const {
           "must be in (0, 1e6]");
   require(above(energy.battery_energy_j, 0, 3.6e9), "battery_energy_wh", "must be in (0, 1e6] Wh");
   require(above(energy.charge_rate_c, 0, 100), "charge_rate_c", "must be in (0, 100]");
+  for (double f : {energy.climb_factor_loaded, energy.climb_factor_empty, energy.cruise_factor_loaded,
+                   energy.cruise_factor_empty}) {
+    require(above(f, 0, 100), "energy", "leg power factors must be in (0, 100]");
+  }
   require(station_count >= 1 && station_count <= 1000, "stations", fmt::format("{} must be in [1, 1000]", station_count));
   require(chargers_per_station >= 1 && chargers_per_station <= 1000, "chargers_per_station",
           fmt::format("{} must be in [1, 1000]", chargers_per_station));

@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "core/units.hpp"
+#include "propulsion/flight_energy.hpp"
+
 namespace heliodrone {
 namespace {
 
@@ -42,6 +45,45 @@ void read_radial(const TomlTable& t, RadialStaggerParams& p) {
   } catch (const HeliodroneError& e) {
     t.fail(e.error().where.field, e.error().message);
   }
+}
+
+// [path] energy = "hover" | "legs" and, for legs, the drone of [path.legs] whose forward-flight
+// and climb powers (propulsion/flight_energy.hpp leg_power_factors) scale the hover power.
+void read_leg_energy(const TomlTable& t, bool by_power, PathParams& p) {
+  const bool legs = t.choice_or("energy", "hover", {"hover", "legs"}) == "legs";
+  if (!legs) {
+    if (t.contains("legs")) t.fail("legs", "only used with energy = \"legs\"");
+    return;
+  }
+  if (!by_power) {
+    t.fail("energy", "energy = \"legs\" needs the battery as hover_power_w with battery_wh (the parasitic power "
+                     "of a leg is absolute watts, not a share of a flight-time budget)");
+  }
+  const auto l = t.table("legs");
+  const double mass = l.number("mass_kg", Range::left_open(0, 1000));
+  const double empty_mass = l.number_or("empty_mass_kg", mass, Range::left_open(0, 1000));
+  const int rotors = static_cast<int>(l.integer("rotors", 1, 16));
+  const double diameter_m = units::inch_to_m(l.number("propeller_diameter_in", Range::left_open(0, 200)));
+  AirframeDrag drag;
+  drag.frontal_area_m2 = l.number("frontal_area_m2", Range::left_open(0, 100));
+  drag.drag_coefficient = l.number("drag_coefficient", Range::left_open(0, 5));
+  const double height = l.number("cruise_height_m", Range::closed(0, 1000));
+  const double rho = l.number_or("air_density_kg_m3", 1.225, Range::left_open(0, 10));
+  const double eff = l.number_or("drive_efficiency", kAssumedDriveEfficiency, Range::left_open(0, 1));
+  if (height > 0 && !(p.takeoff_s > 0)) t.fail("takeoff_s", "a climb to cruise_height_m needs takeoff_s > 0");
+  const double climb_rate = height > 0 ? height / p.takeoff_s : 0.0;
+  auto factors = [&](double m, double hover_w, const char* which) {
+    auto f = leg_power_factors(m, rotors, diameter_m, rho, hover_w, eff, drag, p.speed_m_s, climb_rate);
+    if (!f) l.fail(which, f.error().message);
+    return *f;
+  };
+  const auto loaded = factors(mass, p.energy.hover_power_loaded_w, "mass_kg");
+  const auto empty = factors(empty_mass, p.energy.hover_power_empty_w, "empty_mass_kg");
+  p.energy.charge = EnergyCharge::kLegs;
+  p.energy.climb_factor_loaded = loaded.climb;
+  p.energy.cruise_factor_loaded = loaded.cruise;
+  p.energy.climb_factor_empty = empty.climb;
+  p.energy.cruise_factor_empty = empty.cruise;
 }
 
 void read_path(const TomlTable& t, PathParams& p) {
@@ -105,6 +147,7 @@ void read_path(const TomlTable& t, PathParams& p) {
   } else {
     p.energy = EnergyModel::from_flight_time(t.number_or("flight_time_min", 40, Range::left_open(0, 10000)), rate);
   }
+  read_leg_energy(t, by_power, p);
 }
 
 }  // namespace

@@ -352,6 +352,28 @@ std::vector<KeyDoc> make_table() {
       {"path.hover_power_w", "number", "W", "", pos(), "battery as power and energy: hover power with a device"},
       {"path.hover_power_empty_w", "number", "W", "hover_power_w", pos(), "hover power without a device"},
       {"path.battery_wh", "number", "Wh", "", pos(), "usable battery energy"},
+      {"path.energy", "string", "", "\"hover\"", kNone,
+       "how airborne time draws energy: \"hover\" (hover power on every airborne second: the thesis's assumption, "
+       "which every shipped thesis and plant formulation states) or \"legs\" (take-offs at the climb power to "
+       "[path.legs] cruise_height_m, flights at the forward-flight power at speed_m_s, landings at hover power; "
+       "needs hover_power_w and battery_wh)"},
+      {"path.legs", "table", "", "", kNone,
+       "energy = \"legs\": the drone whose forward-flight and climb powers scale hover_power_w "
+       "(propulsion/flight_energy.hpp leg_power_factors)"},
+      {"path.legs.mass_kg", "number", "kg", "", lo_open(0, 1000), "all-up mass carrying a device with its water"},
+      {"path.legs.empty_mass_kg", "number", "kg", "mass_kg", lo_open(0, 1000),
+       "all-up mass without a device (with hover_power_empty_w)"},
+      {"path.legs.rotors", "integer", "", "", kNone, "rotors, 1..16"},
+      {"path.legs.propeller_diameter_in", "number", "in", "", lo_open(0, 200), "propeller diameter"},
+      {"path.legs.frontal_area_m2", "number", "m^2", "", lo_open(0, 100),
+       "airframe area facing the flow (FAST-UAV's DJI M600 case: 0.099 m^2)"},
+      {"path.legs.drag_coefficient", "number", "", "", lo_open(0, 5),
+       "drag coefficient on frontal_area_m2 (FAST-UAV's DJI M600 case: 0.5)"},
+      {"path.legs.cruise_height_m", "number", "m", "", closed(0, 1000),
+       "height of the legs: each take-off climbs to it in takeoff_s, each landing descends from it at hover power"},
+      {"path.legs.air_density_kg_m3", "number", "kg/m^3", "1.225", lo_open(0, 10), "air density (ISA sea level)"},
+      {"path.legs.drive_efficiency", "number", "", "0.8", lo_open(0, 1),
+       "shaft over battery power at hover (motor x ESC; the stated assumption of propulsion/flight_energy.hpp)"},
       // [coupled]
       {"coupled", "table", "", "", kNone, "the coupled sizing/flight-path job (model.md section 3)"},
       {"coupled.sizing", "string", "", "\"design\"", kNone,

@@ -150,6 +150,33 @@ Expected<TakeoffCheck> takeoff_check(const PropulsionModel& propulsion, const Fl
   return t;
 }
 
+Expected<LegPowerFactors> leg_power_factors(double mass_kg, int rotors, double diameter_m, double density_kg_m3,
+                                            double hover_battery_w, double drive_efficiency, const AirframeDrag& drag,
+                                            double speed_m_s, double climb_rate_m_s, const RotorProfile& profile,
+                                            double gravity_m_s2) {
+  if (!(mass_kg > 0) || rotors < 1 || !(diameter_m > 0) || !(density_kg_m3 > 0) || !(hover_battery_w > 0) ||
+      !(drive_efficiency > 0 && drive_efficiency <= 1) || !(speed_m_s >= 0) || !(climb_rate_m_s >= 0)) {
+    return bad("leg powers need a positive mass, rotor count, diameter, density, hover power and drive efficiency "
+               "in (0, 1], and a non-negative speed and climb rate");
+  }
+  const double weight = mass_kg * gravity_m_s2;
+  const double t = weight / rotors;
+  const double area = disk_area_m2(diameter_m);
+  const double shaft = drive_efficiency * hover_battery_w / rotors;
+  const double tip = std::sqrt(t / (kHoverThrustCoefficient * density_kg_m3 * area));
+  const double p0 = hover_profile_power_w(tip, area, density_kg_m3, profile);
+  if (!(p0 < shaft)) {
+    return bad(fmt::format("a hover power of {:g} W is below the rotors' own profile power ({:g} W): check the "
+                           "drone's mass, rotors and propeller",
+                           hover_battery_w, p0 * rotors / drive_efficiency));
+  }
+  LegPowerFactors f;
+  f.cruise = forward_flight_power(weight, rotors, area, density_kg_m3, shaft, tip, speed_m_s, drag, profile).shaft_power_w /
+             shaft;
+  f.climb = climb_shaft_power_w(t, area, density_kg_m3, shaft, p0, climb_rate_m_s) / shaft;
+  return f;
+}
+
 Expected<GustMargin> gust_margin(const PropulsionModel& propulsion, const FlightDrone& drone, const FlightConditions& c,
                                  double wind_m_s, double gust_m_s) {
   auto max = propulsion.max_thrust_at(c.where);

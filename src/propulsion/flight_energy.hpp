@@ -106,6 +106,22 @@ struct GustMargin {
   double ratio = 0;               // available / required
 };
 
+// The flight-path model's legs (src/fieldsim, [path] energy = "legs") as multiples of the hover
+// power, for a drone known by its hover power alone: `hover_battery_w` of all rotors at
+// `mass_kg`, of which `drive_efficiency` reaches the shafts; the rotors' tip speed from
+// kHoverThrustCoefficient. cruise: level flight at `speed_m_s` in still air (forward_flight_power);
+// climb: a vertical climb at `climb_rate_m_s` (climb_shaft_power_w); descents are at hover power
+// (descent_shaft_power_w). Shaft-power ratios stand for battery-power ratios (the drive's
+// efficiency taken as at hover: exact for the momentum model, whose power goes as T^1.5). Both
+// are 1 at zero speed and zero rate.
+struct LegPowerFactors {
+  double cruise = 1, climb = 1;
+};
+Expected<LegPowerFactors> leg_power_factors(double mass_kg, int rotors, double diameter_m, double density_kg_m3,
+                                            double hover_battery_w, double drive_efficiency, const AirframeDrag& drag,
+                                            double speed_m_s, double climb_rate_m_s,
+                                            const RotorProfile& profile = {}, double gravity_m_s2 = 9.81);
+
 // Thrust reserve to hold position in a steady wind plus a gust of `gust_m_s`. Fails when the
 // model does not know its full-throttle thrust.
 Expected<GustMargin> gust_margin(const PropulsionModel& propulsion, const FlightDrone& drone,
