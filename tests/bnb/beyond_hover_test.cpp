@@ -212,5 +212,39 @@ TEST(GustMargin, FlightSettingsAreNeededByTheirConstraintsAndRefusedWithout) {
   EXPECT_FALSE(pb->closed_form());  // the wind's flight time is the flight model's
 }
 
+// The take-off ESC check takes the burst rating where the catalogue states one and the
+// continuous rating otherwise, and says which ESCs fell back.
+TEST(TakeoffRatings, BurstWhereStatedContinuousOtherwiseAndSaid) {
+  auto f = load_formulation(kSource + "/formulations/thesis-40min.toml",
+                            {{"design.constraints.takeoff_esc_current", "1"},
+                             {"design.constraints.cell_voltage", "false"},
+                             {"design.flight.climb_rate_m_s", "2"}});
+  ASSERT_TRUE(f) << f.error().to_string();
+  auto pb = Problem::build(*f, shipped_catalog());
+  ASSERT_TRUE(pb) << pb.error().to_string();
+  int burst = 0, fallback = 0;
+  for (int e = 0; e < pb->domain_size(kEscs); ++e) {
+    const auto& item = pb->escs()[static_cast<std::size_t>(e)];
+    const Esc* esc = shipped_catalog().find_esc(item.id);
+    ASSERT_NE(esc, nullptr);
+    Leaf leaf;
+    leaf[kEscs] = e;
+    DesignProperties<double> props;
+    if (!pb->leaf_properties(leaf, props)) continue;
+    if (esc->burst_current_a) {
+      EXPECT_DOUBLE_EQ(props.esc_burst_current_a, *esc->burst_current_a) << item.id;
+      ++burst;
+    } else {
+      EXPECT_DOUBLE_EQ(props.esc_burst_current_a, esc->max_current_a) << item.id;
+      ++fallback;
+    }
+  }
+  EXPECT_GT(burst, 0);
+  EXPECT_GT(fallback, 0);
+  bool said = false;
+  for (const auto& n : pb->notes()) said = said || n.find("state no burst_current_a") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 }  // namespace
 }  // namespace heliodrone::bnb

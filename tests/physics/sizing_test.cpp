@@ -198,6 +198,19 @@ TEST(Battery, ThesisLineAndFit) {
   EXPECT_NEAR(fit->intercept_g, 50, 1e-9);
   EXPECT_DOUBLE_EQ(fit->max_discharge_c, 25);
   EXPECT_FALSE(fit_battery_family("x", 6, {{1000, 200, 30, 0}}, "t").has_value());
+  EXPECT_FALSE(fit->burst_discharge_c);  // no pack states a burst rating
+}
+
+// A line's burst C-rating is its packs' lowest when every pack states one (take-off checks,
+// model/constraints.hpp takeoff_battery_current); one pack without leaves the line without.
+TEST(Battery, BurstRatingOfAFittedLine) {
+  auto all = fit_battery_family("x", 6, {{1000, 200, 30, 0, 60}, {2000, 350, 25, 0, 50}, {3000, 500, 40, 0, 80}}, "t");
+  ASSERT_TRUE(all);
+  ASSERT_TRUE(all->burst_discharge_c);
+  EXPECT_DOUBLE_EQ(*all->burst_discharge_c, 50);
+  auto some = fit_battery_family("x", 6, {{1000, 200, 30, 0, 60}, {2000, 350, 25, 0, 0}}, "t");
+  ASSERT_TRUE(some);
+  EXPECT_FALSE(some->burst_discharge_c);
 }
 
 }  // namespace
