@@ -158,6 +158,29 @@ TEST(DesignJob, TheChosenModelsAreFlownAndShown) {
   EXPECT_FALSE(refused.call.ok);
 }
 
+// The constraints beyond hover reach the design output (table and JSON rows) like any other,
+// and keep Bonmin, whose model is the thesis's closed form without them, out.
+TEST(DesignJob, ConstraintsBeyondHoverAreShownAndRefusedByBonmin) {
+  const std::string body = "[physics]\npropulsion = \"thesis\"\n[design]\nobjective = \"min-mass\"\n"
+                           "required_flight_time_min = 30\nrotors = [4]\n[design.batteries]\nmodel = \"thesis\"\n"
+                           "[design.constraints]\ngust_thrust_margin = 2.5\ntakeoff_battery_current = 1.5\n"
+                           "[design.flight]\ngust_m_s = 12\nfrontal_area_m2 = 0.3\ndrag_coefficient = 0.9\n"
+                           "climb_rate_m_s = 3\n";
+  const auto d = run(design(body));
+  ASSERT_TRUE(d.has_design()) << d.summary.message;
+  const std::string table = d.to_table();
+  EXPECT_NE(table.find("gust_thrust_margin"), std::string::npos) << table;
+  EXPECT_NE(table.find("takeoff_battery_current"), std::string::npos) << table;
+  EXPECT_NE(d.to_json().dump().find("gust_thrust_margin"), std::string::npos);
+  DesignJobOptions b;
+  b.solver = "bonmin";
+  const auto refused = run(design(body), b);
+  EXPECT_FALSE(refused.call.ok);
+  if (refused.call.message.find("not built") == std::string::npos) {
+    EXPECT_NE(refused.call.message.find("beyond hover"), std::string::npos) << refused.call.message;
+  }
+}
+
 TEST(DesignJob, TheOtherJobsRunFromTheLibrary) {
   // The coupled job, the sweep and the flight path, with no command line.
   auto coupled = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml", {}, CoupledJobOptions{});
