@@ -159,6 +159,23 @@ std::string validate(const DesignParameters& p) {
                          d.limit_range.to_string());
     }
   }
+  // A constraint beyond hover switched on by a parameter (a --set, a batch case) on a problem
+  // whose formulation gave none of its [design.flight] settings would run on zeros: refused.
+  const auto& b = p.flight.beyond;
+  for (Constraint c : {Constraint::kTakeoffMotorCurrent, Constraint::kTakeoffEscCurrent,
+                       Constraint::kTakeoffBatteryCurrent}) {
+    if (p.limits.on(c) && !(b.climb_rate_m_s > 0)) {
+      return fmt::format("design.constraints.{} needs [design.flight] climb_rate_m_s in the formulation",
+                         constraint_def(c).key);
+    }
+  }
+  for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime}) {
+    if (p.limits.on(c) && !(b.frontal_area_m2 > 0 && b.drag_coefficient > 0)) {
+      return fmt::format("design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
+                         "formulation",
+                         constraint_def(c).key);
+    }
+  }
   for (const auto& line : p.lines) {
     if (!(line.slope_g_per_mAh > 0) || !(line.intercept_g >= 0) || !(line.max_discharge_c > 0)) {
       return fmt::format("design.batteries.lines.{}: slope_g_per_mAh and max_discharge_c must be > 0 and intercept_g "

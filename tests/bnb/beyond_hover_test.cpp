@@ -210,6 +210,18 @@ TEST(GustMargin, FlightSettingsAreNeededByTheirConstraintsAndRefusedWithout) {
   auto pb = Problem::build(*wind, shipped_catalog());
   ASSERT_TRUE(pb);
   EXPECT_FALSE(pb->closed_form());  // the wind's flight time is the flight model's
+  // A parameter that switches one on where the formulation gave no settings is refused, not run on zeros.
+  auto calm = load_formulation(f);
+  ASSERT_TRUE(calm);
+  auto plain = Problem::build(*calm, shipped_catalog());
+  ASSERT_TRUE(plain);
+  const Status set = plain->set_parameter("design.constraints.gust_thrust_margin", 2.0);
+  ASSERT_FALSE(set);
+  EXPECT_NE(set.error().message.find("frontal_area_m2"), std::string::npos) << set.error().message;
+  const Status climb = plain->set_parameter("design.constraints.takeoff_motor_current", 1.0);
+  ASSERT_FALSE(climb);
+  EXPECT_NE(climb.error().message.find("climb_rate_m_s"), std::string::npos) << climb.error().message;
+  EXPECT_TRUE(plain->closed_form());  // unchanged by the refused settings
 }
 
 // The take-off ESC check takes the burst rating where the catalogue states one and the
