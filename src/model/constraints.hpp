@@ -55,8 +55,8 @@ inline constexpr int kNumConstraints = 18;
 
 // The constraints of flight beyond hover. With any of them on, a leaf is solved by the certified
 // leaf solve (bnb/leaf_solve.hpp) on the flight model's state (model/flight_model.hpp), also
-// under the thesis models, so the closed-form-only tools (Bonmin, sensitivity, Pareto) refuse
-// the problem instead of dropping them. needs_flight_state: the take-off and wind ones, whose
+// under the thesis models (so Bonmin, whose model is the closed form, refuses the problem rather
+// than drop them; sensitivity and Pareto take the certified leaf solve). needs_flight_state: the take-off and wind ones, whose
 // values the thesis's design_state does not have; the node relaxations leave them out (a
 // relaxation with fewer constraints still bounds every leaf below it). The gust margin is kept
 // in the node relaxations, as the mass cap it is (reduce_constraint).
