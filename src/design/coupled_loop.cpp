@@ -146,7 +146,7 @@ const PathResult& CoupledEvaluator::path_run(int devices, double water_l, int dr
   const PathParams p = path_params(devices, water_l, drones, flight_time_min, stations);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   auto r = simulate_path(field_, p, p.order, &st);
-  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}};
+  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
   return runs_.emplace(key, std::move(r)).first->second;
 }
 
@@ -156,7 +156,7 @@ const FleetSizing& CoupledEvaluator::fleet(int devices, double water_l, double f
   const PathParams p = path_params(devices, water_l, 1, flight_time_min, stations);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   FleetSizing f = size_fleet(field_, p, spec_.max_drones, &st);
-  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}};
+  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
   path_runs_ += static_cast<long>(f.tried.size());
   // Every run of the search is the same as path_run's for its n: keep the one it settled on.
   if (f.drones_needed > 0) {

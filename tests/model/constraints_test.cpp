@@ -42,7 +42,9 @@ TEST(ConstraintTable, KeysAreUniqueAndFoundByKey) {
     EXPECT_TRUE(keys.insert(d.key).second) << d.key;
     EXPECT_EQ(constraint_by_key(d.key), d.id);
     EXPECT_EQ(std::string(to_string(d.id)), d.key);
-    if (d.has_limit && d.default_on) EXPECT_TRUE(d.limit_range.contains(d.default_limit)) << d.key;
+    if (d.has_limit && d.default_on) {
+      EXPECT_TRUE(d.limit_range.contains(d.default_limit)) << d.key;
+    }
   }
   EXPECT_EQ(i, kNumConstraints);
   EXPECT_FALSE(constraint_by_key("thrust_to_weigth"));
