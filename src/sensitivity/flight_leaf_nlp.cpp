@@ -52,7 +52,7 @@ class FlightLeafParametricNlp::Owned final : public nlp::NlpProblem {
 
 FlightLeafParametricNlp::FlightLeafParametricNlp(const bnb::Problem& problem, const bnb::Leaf& leaf,
                                                  std::vector<std::string> paths, std::vector<double> steps)
-    : work_(problem), base_(problem.parameters()), leaf_(leaf), paths_(std::move(paths)), steps_(std::move(steps)) {
+    : StudyLeafNlp(problem, leaf, std::move(paths), std::move(steps)) {
   for (const auto& path : paths_) {
     const auto v = get_parameter(base_, path);
     if (!v || !std::isfinite(*v)) {
@@ -94,11 +94,6 @@ std::unique_ptr<nlp::NlpProblem> FlightLeafParametricNlp::at(std::span<const dou
     if (nlp->nlp().row_constraint(i) != nlp0_->nlp().row_constraint(i)) return nullptr;
   }
   return nlp;
-}
-
-bool FlightLeafParametricNlp::parameter_allowed(int k, double value) const {
-  DesignParameters params = base_;
-  return set_parameter(params, paths_[static_cast<std::size_t>(k)], value).empty() && validate(params).empty();
 }
 
 bool FlightLeafParametricNlp::outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,

@@ -39,11 +39,7 @@ class FlightLeafParametricNlp final : public StudyLeafNlp {
                           std::vector<double> steps);
   ~FlightLeafParametricNlp() override;
 
-  int num_parameters() const override { return static_cast<int>(paths_.size()); }
-  std::vector<double> parameter_values() const override { return p0_; }
   std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override;
-  double parameter_step(int k) const override { return steps_[static_cast<std::size_t>(k)]; }
-  bool parameter_allowed(int k, double value) const override;
   bool twice_differentiable() const override { return false; }
   bool outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,
                std::span<double> dq_dx) const override;
@@ -54,17 +50,11 @@ class FlightLeafParametricNlp final : public StudyLeafNlp {
   // polished by NLopt's SLSQP from its point (kept only when no worse and feasible).
   std::optional<std::vector<double>> exact_solution() const override;
   std::string solution_method() const override { return method_; }
-  const std::vector<std::string>& paths() const { return paths_; }
 
  private:
   class Owned;  // an NLP with the leaf (and the propulsion model) it flies
   std::unique_ptr<Owned> make(std::span<const double> p, const bnb::FlightLeafNlp::Scales* scales) const;
 
-  mutable bnb::Problem work_;
-  DesignParameters base_;
-  bnb::Leaf leaf_;
-  std::vector<std::string> paths_;
-  std::vector<double> steps_, p0_;
   std::unique_ptr<Owned> nlp0_;
   bnb::FlightLeafNlp::Scales scales_;
   mutable std::string method_;

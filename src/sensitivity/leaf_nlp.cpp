@@ -17,7 +17,7 @@ using D = Dual<2>;
 
 LeafNlp::LeafNlp(const bnb::Problem& problem, const bnb::Leaf& leaf, std::vector<std::string> paths,
                  std::vector<double> steps)
-    : work_(problem), base_(problem.parameters()), leaf_(leaf), paths_(std::move(paths)), steps_(std::move(steps)) {
+    : StudyLeafNlp(problem, leaf, std::move(paths), std::move(steps)) {
   for (const auto& path : paths_) {
     const auto v = get_parameter(base_, path);
     if (!v || !std::isfinite(*v)) {
@@ -52,6 +52,15 @@ bool LeafNlp::state_at(std::span<const double> p, DesignProperties<double>& prop
   return true;
 }
 
+StudyLeafNlp::StudyLeafNlp(const bnb::Problem& problem, const bnb::Leaf& leaf, std::vector<std::string> paths,
+                           std::vector<double> steps)
+    : work_(problem), base_(problem.parameters()), leaf_(leaf), paths_(std::move(paths)), steps_(std::move(steps)) {}
+
+bool StudyLeafNlp::parameter_allowed(int k, double value) const {
+  DesignParameters params = base_;
+  return set_parameter(params, paths_[static_cast<std::size_t>(k)], value).empty() && validate(params).empty();
+}
+
 std::unique_ptr<nlp::NlpProblem> LeafNlp::at(std::span<const double> p) const {
   DesignProperties<double> props;
   bnb::SolveSetup setup;
@@ -60,11 +69,6 @@ std::unique_ptr<nlp::NlpProblem> LeafNlp::at(std::span<const double> p) const {
   auto nlp = std::make_unique<bnb::RelaxationNlp>(props, setup, constants, scales_);
   if (nlp->num_constraints() != nlp0_->num_constraints()) return nullptr;  // a rating appeared or vanished
   return nlp;
-}
-
-bool LeafNlp::parameter_allowed(int k, double value) const {
-  DesignParameters params = base_;
-  return set_parameter(params, paths_[static_cast<std::size_t>(k)], value).empty() && validate(params).empty();
 }
 
 bool LeafNlp::outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,

@@ -30,6 +30,12 @@ class StudyLeafNlp : public ParametricNlp {
   enum Output { kObjective = 0, kCapacity = 1, kAuw = 2, kHoverPower = 3 };
   static constexpr int kNumOutputs = 4;
   int num_outputs() const override { return kNumOutputs; }
+  // The parameters: key paths of the problem's parameters, their central-difference steps.
+  int num_parameters() const override { return static_cast<int>(paths_.size()); }
+  std::vector<double> parameter_values() const override { return p0_; }
+  double parameter_step(int k) const override { return steps_[static_cast<std::size_t>(k)]; }
+  bool parameter_allowed(int k, double value) const override;
+  const std::vector<std::string>& paths() const { return paths_; }
   // The NLP at p0 (its row order names the constraints).
   virtual const nlp::NlpProblem& problem() const = 0;
   // What its objective is divided by (minimised_objective's scale).
@@ -39,6 +45,16 @@ class StudyLeafNlp : public ParametricNlp {
   virtual std::optional<std::vector<double>> exact_solution() const = 0;
   // How exact_solution() was found, for the report.
   virtual std::string solution_method() const = 0;
+
+ protected:
+  StudyLeafNlp(const bnb::Problem& problem, const bnb::Leaf& leaf, std::vector<std::string> paths,
+               std::vector<double> steps);
+
+  mutable bnb::Problem work_;  // re-parameterised per evaluation
+  DesignParameters base_;
+  bnb::Leaf leaf_;
+  std::vector<std::string> paths_;
+  std::vector<double> steps_, p0_;
 };
 
 class LeafNlp final : public StudyLeafNlp {
@@ -50,11 +66,7 @@ class LeafNlp final : public StudyLeafNlp {
   LeafNlp(const bnb::Problem& problem, const bnb::Leaf& leaf, std::vector<std::string> paths,
           std::vector<double> steps);
 
-  int num_parameters() const override { return static_cast<int>(paths_.size()); }
-  std::vector<double> parameter_values() const override { return p0_; }
   std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override;
-  double parameter_step(int k) const override { return steps_[static_cast<std::size_t>(k)]; }
-  bool parameter_allowed(int k, double value) const override;
   bool outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,
                std::span<double> dq_dx) const override;
 
@@ -65,18 +77,12 @@ class LeafNlp final : public StudyLeafNlp {
   // Its exact solution (bracketing, capacity continuous).
   std::optional<std::vector<double>> exact_solution() const override;
   std::string solution_method() const override { return "closed form (bracketing)"; }
-  const std::vector<std::string>& paths() const { return paths_; }
 
  private:
   // The leaf's properties and continuous setup at p; false when p cannot be set.
   bool state_at(std::span<const double> p, DesignProperties<double>& props, bnb::SolveSetup& setup,
                 PhysicsConstants& constants) const;
 
-  mutable bnb::Problem work_;
-  DesignParameters base_;
-  bnb::Leaf leaf_;
-  std::vector<std::string> paths_;
-  std::vector<double> steps_, p0_;
   std::unique_ptr<bnb::RelaxationNlp> nlp0_;
   bnb::RelaxationNlp::Scales scales_;
 };

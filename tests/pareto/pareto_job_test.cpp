@@ -49,6 +49,25 @@ double single_optimum(const std::vector<Override>& extra) {
   return r->summary.objective;
 }
 
+// Every `step`-th point of `f` re-run by the design job with the front's overrides and its own
+// gives the same combination and capacity (to `capacity_rel`).
+void expect_points_rerun(const pareto::DesignFront& f, const std::vector<Override>& base, std::size_t step,
+                         double capacity_rel) {
+  for (std::size_t i = 0; i < f.points.size(); i += step) {
+    const auto& p = f.points[i];
+    auto over = base;
+    for (const auto& [k, v] : p.reproduce) over.push_back({k, v});
+    DesignJobOptions o;
+    o.nlp = "none";
+    o.explain = false;
+    auto r = run_design(k40, over, o);
+    ASSERT_TRUE(r && r->has_design()) << "point " << i;
+    EXPECT_EQ(r->summary.design->label, p.design.label) << "point " << i;
+    EXPECT_NEAR(r->summary.design->capacity_mAh, p.design.capacity_mAh, capacity_rel * p.design.capacity_mAh)
+        << "point " << i;
+  }
+}
+
 TEST(ParetoJob, ShippedMassFlightTimeFrontSpansTenMinutesToTheLongestFlight) {
   const auto& r = shipped_front();
   ASSERT_TRUE(r.call.ok) << r.call.message;
@@ -84,18 +103,7 @@ TEST(ParetoJob, ShippedMassFlightTimeFrontSpansTenMinutesToTheLongestFlight) {
 
 TEST(ParetoJob, EveryPointReRunsWithDesignAndItsOverrides) {
   const auto& f = shipped_front().design;
-  for (std::size_t i = 0; i < f.points.size(); i += 7) {
-    const auto& p = f.points[i];
-    auto over = kFront;
-    for (const auto& [k, v] : p.reproduce) over.push_back({k, v});
-    DesignJobOptions o;
-    o.nlp = "none";
-    o.explain = false;
-    auto r = run_design(k40, over, o);
-    ASSERT_TRUE(r && r->has_design()) << "point " << i;
-    EXPECT_EQ(r->summary.design->label, p.design.label) << "point " << i;
-    EXPECT_NEAR(r->summary.design->capacity_mAh, p.design.capacity_mAh, 1e-6 * p.design.capacity_mAh) << "point " << i;
-  }
+  expect_points_rerun(f, kFront, 7, 1e-6);
 }
 
 TEST(ParetoJob, TargetsNoDroneReachesEndTheFrontAndSayWhere) {
@@ -184,18 +192,7 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
   }
   EXPECT_TRUE(std::any_of(f.notes.begin(), f.notes.end(),
                           [](const std::string& n) { return n.find("certified to a relative gap") != std::string::npos; }));
-  for (std::size_t i = 0; i < f.points.size(); i += 6) {
-    const auto& p = f.points[i];
-    auto again = over;
-    for (const auto& [k, v] : p.reproduce) again.push_back({k, v});
-    DesignJobOptions d;
-    d.nlp = "none";
-    d.explain = false;
-    auto x = run_design(k40, again, d);
-    ASSERT_TRUE(x && x->has_design()) << "point " << i;
-    EXPECT_EQ(x->summary.design->label, p.design.label) << "point " << i;
-    EXPECT_NEAR(x->summary.design->capacity_mAh, p.design.capacity_mAh, 1e-4 * p.design.capacity_mAh) << "point " << i;
-  }
+  expect_points_rerun(f, over, 6, 1e-4);  // capacities to the certified leaf gap
   // A payload front there (its leaves are two-variable certified solves): the lightest drone
   // carries the devices only, and is the min-mass design.
   auto four = over;
