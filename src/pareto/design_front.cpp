@@ -358,7 +358,6 @@ class Engine {
     }
     return out;
   }
-  // Normalised hypervolume of the members (each objective over its range, reference 1.1).
   // The front: members no other member dominates (within 1e-9 of each range).
   std::vector<int> nondominated_members() const {
     const auto idx = members();
@@ -370,6 +369,7 @@ class Engine {
     for (auto k : nondominated(ys, t)) keep.push_back(idx[k]);
     return keep;
   }
+  // Normalised hypervolume of the members (each objective over its range, reference 1.1).
   double normalised_hv(const std::vector<int>& idx) const {
     std::vector<Vec> pts;
     for (int i : idx) {
