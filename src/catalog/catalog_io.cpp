@@ -525,6 +525,18 @@ Expected<Catalog> load_catalog(const std::string& directory) {
   return capture([&] { return load(directory); });
 }
 
+Expected<Catalog> load_catalog(const std::string& directory, const std::string& chosen_by) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(directory, ec)) {
+    return Error{ErrorCode::kIo,
+                 fmt::format("the catalogue folder does not exist (chosen by: {}); give --catalog DIR or [formulation] "
+                             "catalog = \"DIR\"",
+                             chosen_by),
+                 SourcePos{directory, 0, 0, ""}};
+  }
+  return load_catalog(directory);
+}
+
 Expected<Catalog> validate_catalog(Catalog catalog) {
   return capture([&]() -> Catalog {
     for (auto& k : catalog.combinations) {

@@ -18,6 +18,10 @@ class OutputFiles;
 // id, reference to an unknown motor, propeller or combination, combination with fewer than two
 // points or thrust/power not increasing with throttle, and cell counts out of range.
 Expected<Catalog> load_catalog(const std::string& directory);
+// The same for a formulation's catalogue: `chosen_by` says where the folder came from (e.g.
+// "default (the formulation's folder/../catalog)"), so a missing folder is refused naming it and
+// the ways to give another.
+Expected<Catalog> load_catalog(const std::string& directory, const std::string& chosen_by);
 
 // The same rules on a catalogue built in memory (e.g. a synthetic one). Errors name the table,
 // the 1-based item number (as `line`, column 0) and the field; points are sorted first, so

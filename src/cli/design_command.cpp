@@ -55,7 +55,7 @@ int run_coupled(const Formulation& f, const DesignArgs& args) {
   const CoupledSpec spec = f.coupled.value_or(CoupledSpec{});
   std::optional<Catalog> catalog;
   if (spec.sizing == CoupledSizing::kDesign || f.needs_catalog()) {
-    auto c = load_catalog(f.catalog_dir);
+    auto c = load_catalog(f.catalog_dir, f.catalog_source);
     if (!c) throw HeliodroneError(c.error());
     catalog = std::move(*c);
   }
@@ -113,7 +113,7 @@ int run_design(DesignArgs args) {
                       "formulation with [field]/[path])");
   }
   if (auto why = args.design.validate(); !why.empty()) throw_input_error(SourcePos{"(options)", 0, 0, ""}, why);
-  auto catalog = load_catalog(f->catalog_dir);
+  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
   if (!catalog) throw HeliodroneError(catalog.error());
   auto job = jobs::DesignJob::create(*f, *catalog);
   if (!job) throw HeliodroneError(job.error());

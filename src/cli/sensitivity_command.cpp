@@ -52,7 +52,7 @@ int run(const SensitivityArgs& args) {
     out.emplace();
     out->stage(std::filesystem::absolute(args.out_dir) / "sensitivity.json");
   }
-  auto catalog = load_catalog(f->catalog_dir);
+  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
   if (!catalog) throw HeliodroneError(catalog.error());
   jobs::SensitivityJobOptions o;
   o.parameters = args.params;

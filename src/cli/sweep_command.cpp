@@ -28,7 +28,8 @@ int run(const SweepOptions& options) {
   const Formulation& f = *formulation;
   std::optional<Catalog> catalog;
   if (f.needs_catalog() || !options.catalog_dir.empty()) {
-    auto loaded = load_catalog(options.catalog_dir.empty() ? f.catalog_dir : options.catalog_dir);
+    auto loaded = load_catalog(options.catalog_dir.empty() ? f.catalog_dir : options.catalog_dir,
+                               options.catalog_dir.empty() ? f.catalog_source : std::string("--catalog"));
     if (!loaded) throw HeliodroneError(loaded.error());
     catalog = std::move(*loaded);
   }

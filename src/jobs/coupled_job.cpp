@@ -198,7 +198,7 @@ Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, cons
     const CoupledSpec spec = f->coupled.value_or(CoupledSpec{});
     std::optional<Catalog> catalog;
     if (spec.sizing == CoupledSizing::kDesign || f->needs_catalog()) {
-      auto c = load_catalog(f->catalog_dir);
+      auto c = load_catalog(f->catalog_dir, f->catalog_source);
       if (!c) throw HeliodroneError(c.error());
       catalog = std::move(*c);
     }

@@ -318,7 +318,7 @@ Expected<DesignJobResult> run_design(const std::string& formulation_path, const 
     f->catalog_dir = catalog_dir;
     f->catalog_source = "--catalog";
   }
-  auto catalog = load_catalog(f->catalog_dir);
+  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
   if (!catalog) return catalog.error();
   auto job = DesignJob::create(*f, *catalog);
   if (!job) return job.error();

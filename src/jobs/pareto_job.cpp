@@ -390,7 +390,7 @@ Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const 
     std::optional<Catalog> catalog;
     const bool coupled_sweep = f->field && f->coupled && f->coupled->sizing == CoupledSizing::kSweep;
     if (!coupled_sweep || f->needs_catalog()) {
-      auto c = load_catalog(f->catalog_dir);
+      auto c = load_catalog(f->catalog_dir, f->catalog_source);
       if (!c) throw HeliodroneError(c.error());
       catalog = std::move(*c);
     }

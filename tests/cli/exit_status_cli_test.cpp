@@ -52,6 +52,15 @@ TEST(ExitStatus, OneWhenAFileCannotBeReadOrWritten) {
   expect_status("catalog synth --motors 3 --propellers 3 --out '" + file + "/cat'", 1,
                 "cannot create the output folder");
   expect_status("path '" + kField + "' --timeline '" + scratch().string() + "'", 1, "is a folder");
+  // A formulation outside the repository: its default catalogue (its folder/../catalog) is not
+  // there, and the message says where the folder came from and how to give another.
+  fs::create_directories(scratch() / "mine");
+  const fs::path mine = scratch() / "mine" / "mine.toml";
+  std::ofstream(mine) << "[design]\nobjective = \"min-mass\"\nrequired_flight_time_min = 25\nrotors = [4]\n"
+                         "[design.masses]\nframe_g = 2000\n[design.payload]\ndevice_g = 2500\n";
+  expect_status("design '" + mine.string() + "'", 1, "the catalogue folder does not exist (chosen by: default");
+  expect_status("design '" + mine.string() + "'", 1, "give --catalog DIR");
+  EXPECT_EQ(run("design '" + mine.string() + "' --catalog '" + kCatalog + "' --no-explain").status, 0);
 }
 
 TEST(ExitStatus, TwoForBadInputWithItsPosition) {

@@ -138,7 +138,7 @@ TEST(SweepCli, FilesThatCannotBeReadExitOne) {
   const std::string f = write("combo.toml", "[drone]\npropulsion = \"data\"\n[sweep]\npropellers = [{ combination = \"x\" }]\n");
   r = run("sweep '" + f + "' --catalog '" + (scratch() / "no-such-catalog").string() + "'");
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("cannot open file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-such-catalog: the catalogue folder does not exist (chosen by: --catalog)"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 }
 
