@@ -165,9 +165,24 @@ PeerRun nsga2_time(Shared& s, double seconds, unsigned seed, const pareto::Vec& 
   return r;
 }
 
+int g_profile = 0;  // --profile N: ours alone, N times per instance (for perf, not a measurement)
+
 void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max_factor) {
   const std::vector<ParetoObjective> objs{ParetoObjective::kMass, ParetoObjective::kFlightTime};
   pareto::FrontOptions o;
+  if (g_profile > 0) {
+    const auto t0 = Clock::now();
+    long evaluations = 0;
+    double hv = 0;
+    for (int k = 0; k < g_profile; ++k) {
+      const auto f = pareto::design_front(pb, objs, o);
+      evaluations = f.stats.evaluations();
+      hv = f.hypervolume.value;
+    }
+    fmt::print("{}: {} fronts, {:.4f} s each, {} evaluations, hypervolume {:.10g}\n", name, g_profile,
+               seconds_since(t0) / g_profile, evaluations, hv);
+    return;
+  }
   const auto t0 = Clock::now();
   const auto front = pareto::design_front(pb, objs, o);
   const double ours_s = seconds_since(t0);
@@ -280,6 +295,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--max-factor") == 0 && i + 1 < argc) max_factor = std::max(1, std::atoi(argv[++i]));
     if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) seeds = std::max(1, std::atoi(argv[++i]));
     if (std::strcmp(argv[i], "--source-dir") == 0 && i + 1 < argc) source = argv[++i];
+    if (std::strcmp(argv[i], "--profile") == 0 && i + 1 < argc) g_profile = std::max(1, std::atoi(argv[++i]));
   }
   {
     auto form = load_formulation(source + "/formulations/thesis-40min.toml",
