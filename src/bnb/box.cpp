@@ -91,9 +91,8 @@ Box combine(const Problem& problem, const BoxSummaries& s) {
   p.cost_fixed_usd = n_lo * (s.pairs.price_min_usd + s.escs.price_min_usd) + problem.frame_cost_usd();
   p.battery_usd_per_mAh = usd;
   p.gust_drag_n = problem.gust_drag_n();  // the same for every leaf
-  box.setup = problem.setup();
-  box.setup.capacity_min_mAh = cap_lo;
-  box.setup.capacity_max_mAh = cap_hi;
+  box.base = &problem.setup();
+  box.capacity = {cap_lo, cap_hi};
   return box;
 }
 

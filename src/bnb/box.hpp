@@ -69,11 +69,27 @@ struct BoxSummaries {
 // The five summaries of a node's item sets.
 BoxSummaries summarise(const Problem& problem, const std::array<std::vector<int>, kNumDomains>& sets);
 
+// A node's relaxation: its optimistic properties, the problem's setup (by pointer: a copy of its
+// constraint limits per probe cost a fifth of a front's time) and the capacities of its packs.
 struct Box {
   bool compatible = false;  // false: no cell count is shared by the pairs, ESCs and families
   DesignProperties<double> props;
-  SolveSetup setup;
+  const SolveSetup* base = nullptr;  // the problem's setup(); set when compatible
+  CapacityRange capacity;
+  DesignObjective objective() const { return base->objective; }
+  double capacity_step_mAh() const { return base->capacity_step_mAh; }
+  // The setup with the node's capacity range (a copy, for the NLP relaxation).
+  SolveSetup setup() const {
+    SolveSetup s = *base;
+    s.capacity_min_mAh = capacity.min_mAh;
+    s.capacity_max_mAh = capacity.max_mAh;
+    return s;
+  }
 };
+
+inline RelaxedSolution relaxed_solve(const Box& box, const PhysicsConstants& c) {
+  return relaxed_solve(box.props, *box.base, c, box.capacity);
+}
 
 Box combine(const Problem& problem, const BoxSummaries& s);
 

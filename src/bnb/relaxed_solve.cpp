@@ -1,7 +1,9 @@
 #include "bnb/relaxed_solve.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace heliodrone::bnb {
 namespace {
@@ -22,7 +24,8 @@ Reduced reduce(const DesignProperties<double>& p, const ConstraintLimits& limits
   const double g = c.gravity_m_s2;
   const double rotor_k = std::sqrt(2.0 * c.air_density_kg_m3 * p.disk_area_m2) * c.figure_of_merit * p.voltage_v;
   ReductionInputs in;
-  in.km = std::pow(g / p.rotors, 1.5) / rotor_k;  // I_motor = km m^1.5
+  const double g_per_rotor = g / p.rotors;
+  in.km = g_per_rotor * std::sqrt(g_per_rotor) / rotor_k;  // I_motor = km m^1.5
   in.kc = p.rotors * in.km / c.motor_current_share;
   in.thrust_factor_2to1 = limits.thrust_factor_2to1();
   in.depth_of_discharge = c.depth_of_discharge;
@@ -31,6 +34,7 @@ Reduced reduce(const DesignProperties<double>& p, const ConstraintLimits& limits
   for (const auto& d : constraint_table()) {
     if (limits.on(d.id) && applies(d.id, p)) reduce_constraint(d.id, p, limits.limit(d.id), in, r.lim);
   }
+  finish_reduction(r.lim);
   return r;
 }
 
@@ -54,32 +58,47 @@ Interval feasible_capacities(const Reduced& r, double a) {
     if (gamma * s_peak * s_peak / 3.0 - a < 0) return {1, 0};
     auto phi = [&](double s) { return gamma * s * s - r.b * s * s * s - a; };
     auto dphi = [&](double s) { return 2.0 * gamma * s - 3.0 * r.b * s * s; };
-    // The root of phi in [lo, hi] (phi monotone there), on the side where phi >= 0: Newton's
-    // steps kept inside the bracket (bisection when one leaves it), about 6 evaluations where
-    // bisection to the same 1e-15 took 50; the bracket is kept so the answer is never infeasible.
-    auto bisect = [&](double lo, double hi, bool rising) {
-      double x = 0.5 * (lo + hi);
+    // The roots of phi start from the cubic's trigonometric solution (with h = s* / 2 and
+    // cos(theta) = 1 - a / (2 b h^3): s = h (1 + 2 cos(theta / 3 - 2 pi k / 3)), k = 0 the upper
+    // root, k = 1 the lower) and are polished by Newton's steps kept inside the bracket where phi
+    // is monotone (bisection when one leaves it): 2-3 evaluations where starting from the middle
+    // of the bracket took 12 on average and 50 near a double root. The bracket is kept so the
+    // answer is never on the infeasible side.
+    auto bisect = [&](double lo, double hi, bool rising, double x) {
+      if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+      double& kept = rising ? hi : lo;  // the end where phi >= 0: the answer
       for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++i) {
         const double f = phi(x);
         if ((f >= 0) == rising) hi = x; else lo = x;
-        const double d = dphi(x);
-        double next = d != 0 ? x - f / d : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (std::abs(next - x) <= 0.25e-15 * std::max(1.0, hi)) {
-          // Converged: close the bracket around the root with two probes a tolerance apart.
-          const double t = 1e-15 * std::max(1.0, hi);
-          for (double probe : {next - t, next + t}) {
-            if (probe <= lo || probe >= hi) continue;
-            if ((phi(probe) >= 0) == rising) hi = probe; else lo = probe;
+        // Converged to rounding (phi within a few ulps of its terms): step from x towards the
+        // feasible side by 1e-15, 2e-15, ... until phi >= 0 (one probe unless at a double root).
+        if (std::abs(f) <= 8 * std::numeric_limits<double>::epsilon() * (gamma * x * x + r.b * x * x * x + a)) {
+          if (kept != x) {
+            const double dir = rising ? 1.0 : -1.0;
+            for (double t = 1e-15 * std::max(1.0, hi); t < hi - lo; t *= 2) {
+              const double probe = x + dir * t;
+              if (phi(probe) >= 0) {
+                kept = probe;
+                break;
+              }
+            }
           }
           break;
         }
+        const double d = dphi(x);
+        double next = d != 0 ? x - f / d : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
         x = next;
       }
-      return rising ? hi : lo;  // the side where phi >= 0
+      return kept;
     };
-    const double s1 = a <= 0 ? 0.0 : bisect(0.0, s_peak, true);
-    const double s2 = bisect(s_peak, gamma / r.b, false);
+    const double h = 0.5 * s_peak;
+    const double third = std::acos(std::clamp(1.0 - a / (2.0 * r.b * h * h * h), -1.0, 1.0)) / 3.0;
+    // cos(third) and cos(third - 2 pi / 3) = -cos(third) / 2 + sin(third) sqrt(3) / 2.
+    const double cos_t = std::cos(third), sin_t = std::sin(third);
+    const double lower = h * (1.0 - cos_t + std::sqrt(3.0) * sin_t), upper = h * (1.0 + 2.0 * cos_t);
+    const double s1 = a <= 0 ? 0.0 : bisect(0.0, s_peak, true, lower);
+    const double s2 = bisect(s_peak, gamma / r.b, false, upper);
     iv.lo = std::max(iv.lo, s1 * s1 * s1);
     iv.hi = std::min(iv.hi, s2 * s2 * s2);
   }
@@ -92,11 +111,23 @@ double flight_time_min(const Reduced& r, const PhysicsConstants& c, double a, do
   return c.depth_of_discharge * 3.6 * capacity_mAh / (r.kc * m * std::sqrt(m)) / 60.0;
 }
 
-// Multiples of step inside [lo, hi] nearest to x (one or two candidates).
-std::vector<double> step_candidates(double x, double lo, double hi, double step) {
-  std::vector<double> out;
+// Multiples of step inside [lo, hi] nearest to x (none, one or two; no allocation: this runs
+// for every node probe).
+struct Candidates {
+  std::array<double, 2> v{};
+  std::size_t n = 0;
+  bool empty() const { return n == 0; }
+  std::size_t size() const { return n; }
+  double front() const { return v[0]; }
+  double operator[](std::size_t i) const { return v[i]; }
+  const double* begin() const { return v.data(); }
+  const double* end() const { return v.data() + n; }
+};
+
+Candidates step_candidates(double x, double lo, double hi, double step) {
+  Candidates out;
   if (step <= 0) {
-    out.push_back(std::clamp(x, lo, hi));
+    out.v[out.n++] = std::clamp(x, lo, hi);
     return out;
   }
   const double first = step * std::ceil(lo / step - 1e-12);
@@ -104,14 +135,15 @@ std::vector<double> step_candidates(double x, double lo, double hi, double step)
   if (first > last) return out;
   const double down = std::clamp(step * std::floor(x / step), first, last);
   const double up = std::clamp(step * std::ceil(x / step), first, last);
-  out.push_back(down);
-  if (up != down) out.push_back(up);
+  out.v[out.n++] = down;
+  if (up != down) out.v[out.n++] = up;
   return out;
 }
 
 }  // namespace
 
-RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c) {
+RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c,
+                              CapacityRange capacity) {
   RelaxedSolution out;
   const Reduced r = reduce(p, setup.limits, c);
   if (!(r.b > 0) || !(r.kc > 0) || !std::isfinite(r.kc) || r.lim.infeasible) return out;
@@ -136,16 +168,16 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
     return out;
   }
 
-  const double cap_hi = std::min(setup.capacity_max_mAh, r.lim.capacity_upper_mAh);
+  const double cap_hi = std::min(capacity.max_mAh, r.lim.capacity_upper_mAh);
   // No thrust stated: the thrust margin is not defined (bnb::Problem refuses the objective then,
   // so no node holds such an item and no bound is cut by this).
   if (setup.objective == DesignObjective::kMaxThrustMargin && !std::isfinite(p.max_thrust_per_rotor_n)) return out;
   if (setup.objective == DesignObjective::kMaxPayload) {
-    if (cap_hi < setup.capacity_min_mAh) return out;  // a cost or empty-mass cap below the smallest pack
+    if (cap_hi < capacity.min_mAh) return out;  // a cost or empty-mass cap below the smallest pack
     // psi(C) = min(mass_upper, gamma C^(2/3)) - a0 - b C is concave: its maximiser is the
     // peak of gamma C^(2/3) - b C, or where gamma C^(2/3) meets mass_upper if that comes first.
     const double mass_upper = r.lim.mass_upper_kg, gamma = r.lim.gamma;
-    double c_opt = setup.capacity_min_mAh;
+    double c_opt = capacity.min_mAh;
     if (std::isfinite(gamma)) {
       c_opt = std::pow(2.0 * gamma / (3.0 * r.b), 3.0);
       if (std::isfinite(mass_upper)) c_opt = std::min(c_opt, std::pow(mass_upper / gamma, 1.5));
@@ -157,7 +189,7 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
     };
     const double payload_lo = std::max(setup.extra_payload_min_kg, r.lim.payload_lower_kg);
     bool found = false;
-    for (double cap : step_candidates(c_opt, setup.capacity_min_mAh, cap_hi, setup.capacity_step_mAh)) {
+    for (double cap : step_candidates(c_opt, capacity.min_mAh, cap_hi, setup.capacity_step_mAh)) {
       const double payload = std::min(psi(cap), setup.extra_payload_max_kg);
       if (payload >= payload_lo && (!found || payload > out.extra_payload_kg)) {
         found = true;
@@ -173,8 +205,8 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
 
   if (r.lim.payload_lower_kg > 0) return out;  // no extra payload to carry: the devices fall short
   Interval iv = feasible_capacities(r, r.a0);
-  iv.lo = std::max(iv.lo, setup.capacity_min_mAh);
-  iv.hi = std::min(iv.hi, setup.capacity_max_mAh);
+  iv.lo = std::max(iv.lo, capacity.min_mAh);
+  iv.hi = std::min(iv.hi, capacity.max_mAh);
   if (iv.empty()) return out;
   // min-mass, min-cost, min-empty-mass and max-thrust-margin: the smallest feasible battery (each
   // rises with the capacity, or the margin falls with the mass it adds).

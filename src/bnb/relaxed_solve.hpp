@@ -36,8 +36,18 @@ struct RelaxedSolution {
   double extra_payload_kg = 0;
 };
 
+// The capacities a solve may take (a node's packs narrow the setup's range).
+struct CapacityRange {
+  double min_mAh = 0, max_mAh = kUnlimited;
+};
+
 // Exact solve at fixed properties. Deterministic; no allocation beyond the result.
-RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c);
+RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c,
+                              CapacityRange capacity);
+inline RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup,
+                                     const PhysicsConstants& c) {
+  return relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh});
+}
 
 // The state of a design at a solution (capacity and extra payload).
 inline DesignState<double> state_at(const DesignProperties<double>& p, const SolveSetup& setup,

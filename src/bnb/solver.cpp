@@ -290,9 +290,9 @@ void Search::run_enumeration() {
 double Search::probe_score(const BoxSummaries& s) const {
   const Box box = combine(pb_, s);
   if (!box.compatible) return kNoScore;
-  const RelaxedSolution r = relaxed_solve(box.props, box.setup, pb_.node_constants());
+  const RelaxedSolution r = relaxed_solve(box, pb_.node_constants());
   ++sum_.node_solves;
-  return r.feasible ? to_score(box.setup.objective, r.objective) : kNoScore;
+  return r.feasible ? to_score(box.objective(), r.objective) : kNoScore;
 }
 
 bool Search::limits_hit() {
@@ -328,7 +328,7 @@ void Search::report_progress(bool force) {
 
 std::optional<double> Search::relaxation_nlp(const Box& box, const Node& node, const RelaxedSolution& exact_cont,
                                              std::vector<double>& x_out) {
-  SolveSetup setup = box.setup;
+  SolveSetup setup = box.setup();
   setup.capacity_step_mAh = 0;  // the NLP relaxes the capacity step too
   RelaxationNlp problem(box.props, setup, pb_.node_constants());
   std::vector<std::vector<double>> starts;
@@ -417,13 +417,13 @@ void Search::process(Node node) {
     ++sum_.infeasible_nodes;
     return;
   }
-  const RelaxedSolution exact = relaxed_solve(box.props, box.setup, pb_.node_constants());
+  const RelaxedSolution exact = relaxed_solve(box, pb_.node_constants());
   ++sum_.node_solves;
   if (!exact.feasible) {
     ++sum_.infeasible_nodes;
     return;
   }
-  double bound = std::min(node.bound, to_score(box.setup.objective, exact.objective));
+  double bound = std::min(node.bound, to_score(box.objective(), exact.objective));
   if (prunable(bound)) {
     ++sum_.pruned_nodes;
     return;
@@ -455,10 +455,10 @@ void Search::process(Node node) {
   }
   // The node NLP (none for the screening objective: it has no continuous variable).
   std::vector<double> x;
-  if (nlp_ && box.setup.objective != DesignObjective::kMaxScreeningScore) {
-    SolveSetup cont = box.setup;
+  if (nlp_ && box.objective() != DesignObjective::kMaxScreeningScore) {
+    SolveSetup cont = box.setup();
     cont.capacity_step_mAh = 0;
-    const RelaxedSolution exact_cont = cont.capacity_step_mAh == box.setup.capacity_step_mAh
+    const RelaxedSolution exact_cont = cont.capacity_step_mAh == box.capacity_step_mAh()
                                            ? exact
                                            : relaxed_solve(box.props, cont, pb_.node_constants());
     auto nlp_score = relaxation_nlp(box, node, exact_cont, x);
@@ -469,7 +469,7 @@ void Search::process(Node node) {
       const double exact_score = to_score(cont.objective, exact_cont.objective);
       if (std::abs(*nlp_score - exact_score) > 1e-6 * std::max(1.0, std::abs(exact_score))) ++sum_.nlp_disagreements;
       // Both are bounds of this node; with a capacity step the exact stepped value is tighter.
-      if (box.setup.capacity_step_mAh <= 0) bound = std::min(node.bound, std::max(bound, *nlp_score));
+      if (box.capacity_step_mAh() <= 0) bound = std::min(node.bound, std::max(bound, *nlp_score));
     }
     if (limits_hit()) {
       node.bound = bound;
@@ -542,16 +542,23 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
       }
       default: add_key([&](int i) { return static_cast<double>(i); }); break;  // sorted counts: bisect
     }
+    std::vector<std::size_t> order(set.size());
+    std::vector<char> in_low(set.size());
     for (const auto& key : keys) {
-      std::vector<std::size_t> order(set.size());
+      const auto [kmin, kmax] = std::minmax_element(key.begin(), key.end());
+      if (*kmin == *kmax) continue;
+      // The lower half by the key, ties by position (what a stable sort would put there), found
+      // by a selection instead of a sort; both halves keep the set's ascending order.
       std::iota(order.begin(), order.end(), 0);
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-      if (key[order.front()] == key[order.back()]) continue;
       const std::size_t half = set.size() / 2;
+      std::nth_element(order.begin(), order.begin() + static_cast<long>(half), order.end(),
+                       [&](std::size_t a, std::size_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
+      std::fill(in_low.begin(), in_low.end(), 0);
+      for (std::size_t k = 0; k < half; ++k) in_low[order[k]] = 1;
       std::vector<int> low, high;
-      for (std::size_t k = 0; k < order.size(); ++k) (k < half ? low : high).push_back(set[order[k]]);
-      std::sort(low.begin(), low.end());
-      std::sort(high.begin(), high.end());
+      low.reserve(half);
+      high.reserve(set.size() - half);
+      for (std::size_t k = 0; k < set.size(); ++k) (in_low[k] ? low : high).push_back(set[k]);
       const double lb = child_score(d, low), hb = child_score(d, high);
       // Prefer the split whose better child has the lowest bound (it tightens the search most).
       const double metric = std::max(lb, hb);
@@ -709,7 +716,8 @@ std::vector<std::string> explain_infeasible(const Problem& pb) {
     out.push_back("cell_voltage: no battery family's cell count is within the range of a motor and an ESC");
     return out;
   }
-  SolveSetup none = root.setup;
+  const SolveSetup root_setup = root.setup();
+  SolveSetup none = root_setup;
   for (const auto& d : constraint_table()) none.limits.disable(d.id);
   if (!relaxed_solve(root.props, none, pb.node_constants()).feasible) {
     out.push_back("capacity bounds: no capacity in the allowed range (or screening list) can be flown");
@@ -717,14 +725,14 @@ std::vector<std::string> explain_infeasible(const Problem& pb) {
   }
   std::vector<std::string> enabled;
   for (const auto& d : constraint_table()) {
-    if (!root.setup.limits.on(d.id) || d.id == Constraint::kCellVoltage) continue;
+    if (!root_setup.limits.on(d.id) || d.id == Constraint::kCellVoltage) continue;
     enabled.push_back(d.key);
     SolveSetup one = none;
     one.limits.setting(d.id).enabled = true;
-    one.limits.setting(d.id).limit = root.setup.limits.limit(d.id);
+    one.limits.setting(d.id).limit = root_setup.limits.limit(d.id);
     if (!relaxed_solve(root.props, one, pb.node_constants()).feasible) {
       out.push_back(fmt::format("{} (limit {} {}): no catalogue item can meet it, even at the best end of every property",
-                                d.key, root.setup.limits.limit(d.id), d.unit));
+                                d.key, root_setup.limits.limit(d.id), d.unit));
     }
   }
   if (out.empty()) {

@@ -119,21 +119,32 @@ bool ConstraintLimits::operator==(const ConstraintLimits& o) const {
   return true;
 }
 
+void finish_reduction(ReducedLimits& r) {
+  // x^(2/3) by one cube root per bound (this runs for every node probe: a pow per constraint
+  // was a fifth of a front's time).
+  auto pow_2_3 = [](double x) {
+    const double c = std::cbrt(x);
+    return c * c;
+  };
+  if (std::isfinite(r.mass15_upper)) r.mass_upper_kg = std::min(r.mass_upper_kg, pow_2_3(r.mass15_upper));
+  if (std::isfinite(r.gamma15)) r.gamma = std::min(r.gamma, pow_2_3(r.gamma15));
+}
+
 void reduce_constraint(Constraint c, const DesignProperties<double>& p, double limit, const ReductionInputs& in,
                        ReducedLimits& r) {
   auto mass_cap = [&](double bound) { r.mass_upper_kg = std::min(r.mass_upper_kg, bound); };
   auto current_cap = [&](double rating, double factor) {
     // factor x km m^1.5 <= limit x rating
-    if (std::isfinite(rating)) mass_cap(std::pow(limit * rating / (factor * in.km), 2.0 / 3.0));
+    if (std::isfinite(rating)) r.mass15_upper = std::min(r.mass15_upper, limit * rating / (factor * in.km));
   };
-  const double f15 = std::pow(in.thrust_factor_2to1, 1.5);
+  const double f15 = in.thrust_factor_2to1 * std::sqrt(in.thrust_factor_2to1);
   switch (c) {
     case Constraint::kThrustToWeight:
       if (std::isfinite(p.max_thrust_per_rotor_n)) mass_cap(p.rotors * p.max_thrust_per_rotor_n / (in.gravity_m_s2 * limit));
       break;
     case Constraint::kBatteryCurrent:
       // C_rate C / 1000 >= L kc m^1.5
-      r.gamma = std::min(r.gamma, std::pow(p.battery_max_discharge_c / (1000.0 * limit * in.kc), 2.0 / 3.0));
+      r.gamma15 = std::min(r.gamma15, p.battery_max_discharge_c / (1000.0 * limit * in.kc));
       break;
     case Constraint::kMotorCurrentHover: current_cap(p.motor_max_current_a, 1.0); break;
     case Constraint::kMotorCurrent2to1: current_cap(p.motor_max_current_a, f15); break;
@@ -143,7 +154,7 @@ void reduce_constraint(Constraint c, const DesignProperties<double>& p, double l
     case Constraint::kMaxAuw: mass_cap(limit / 1000.0); break;
     case Constraint::kMinFlightTime:
       // DoD 3.6 C / (kc m^1.5) >= 60 L
-      r.gamma = std::min(r.gamma, std::pow(in.depth_of_discharge * 3.6 / (60.0 * limit * in.kc), 2.0 / 3.0));
+      r.gamma15 = std::min(r.gamma15, in.depth_of_discharge * 3.6 / (60.0 * limit * in.kc));
       break;
     case Constraint::kMaxCost:
       if (p.cost_fixed_usd > limit) {

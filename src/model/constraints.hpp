@@ -241,6 +241,10 @@ void append_constraint_rows(const DesignProperties<T>& p, const DesignState<T>& 
 struct ReducedLimits {
   double mass_upper_kg = kUnlimited;
   double gamma = kUnlimited;
+  // The current and flight-time bounds as bounds on m^1.5 (m^1.5 <= mass15_upper, m^1.5 <=
+  // gamma15 C), taken to the 2/3 power once for all of them by finish_reduction.
+  double mass15_upper = kUnlimited;
+  double gamma15 = kUnlimited;
   double capacity_upper_mAh = kUnlimited;
   double payload_lower_kg = -kUnlimited;
   bool infeasible = false;  // a constraint no capacity can meet (cost of the other parts alone)
@@ -258,6 +262,8 @@ struct ReductionInputs {
 
 void reduce_constraint(Constraint c, const DesignProperties<double>& p, double limit, const ReductionInputs& in,
                        ReducedLimits& r);
+// After the last reduce_constraint: mass_upper_kg and gamma take the m^1.5 bounds in.
+void finish_reduction(ReducedLimits& r);
 
 // The cell_voltage check of a catalogue choice: the pack's cell count against the range the
 // motor (or its tested combination) and the ESC allow (0: not stated). Reported as the cells

@@ -65,7 +65,7 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafWithConstraintsBeyondHover) {
           }
         }
         const Box box = combine(*pb, summarise(*pb, sets));
-        const auto relaxed = box.compatible ? relaxed_solve(box.props, box.setup, pb->node_constants()) : RelaxedSolution{};
+        const auto relaxed = box.compatible ? relaxed_solve(box, pb->node_constants()) : RelaxedSolution{};
         const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
         ++nodes;
         Leaf leaf;

@@ -288,7 +288,7 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafOfRandomNodes) {
         }
       }
       const Box box = combine(*pb, summarise(*pb, sets));
-      const auto relaxed = box.compatible ? relaxed_solve(box.props, box.setup, pb->constants()) : RelaxedSolution{};
+      const auto relaxed = box.compatible ? relaxed_solve(box, pb->constants()) : RelaxedSolution{};
       const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
       Leaf leaf;
       for (int a : sets[0]) for (int b : sets[1]) for (int c2 : sets[2]) for (int d : sets[3]) for (int e : sets[4]) {
@@ -330,7 +330,7 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafUnderEveryModel) {
           }
         }
         const Box box = combine(*pb, summarise(*pb, sets));
-        const auto relaxed = box.compatible ? relaxed_solve(box.props, box.setup, pb->node_constants()) : RelaxedSolution{};
+        const auto relaxed = box.compatible ? relaxed_solve(box, pb->node_constants()) : RelaxedSolution{};
         const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
         ++nodes;
         Leaf leaf;

@@ -92,6 +92,7 @@ TEST(ConstraintTable, RowSignValueAndReductionAgreeForEveryConstraint) {
         in.km = std::pow(c.gravity_m_s2 / p.rotors, 1.5) / rotor_k;
         in.kc = p.rotors * in.km / c.motor_current_share;
         reduce_constraint(d.id, p, limit, in, r);
+        finish_reduction(r);
         const double m = s.auw_kg;
         const bool kept = !r.infeasible && m <= r.mass_upper_kg * (1 + 1e-12) &&
                           m <= r.gamma * std::pow(cap, 2.0 / 3.0) * (1 + 1e-12) &&
