@@ -94,8 +94,9 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
                                 {}, 0, 0, 0};
   // The optimiser's own prediction (model/flight_model.hpp flight_point, what a design leaf
   // flies): the row's mass, one stand-in table (the median-power one) or motor model, the
-  // optimiser's battery defaults (one string per Ah: parallel packs' lower resistance is not
-  // modelled), nothing fitted on these rows.
+  // optimiser's battery defaults with the row's packs as strings in parallel (the pack's
+  // resistance Ns R_cell / Np is fixed for the row, so the leaf's time per Ah holds), nothing
+  // fitted on these rows.
   FlightModelResult opt_thesis{"optimiser-thesis", "the optimiser's leaf state under propulsion = \"thesis\", battery "
                                "model = \"thesis\"", {}, 0, 0, 0};
   FlightModelResult opt_data{"optimiser-data",
@@ -121,7 +122,7 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
     leaf.battery = thesis_models ? BatteryKind::kThesis : BatteryKind::kLipo;
     leaf.depth_of_discharge = o.thesis.depth_of_discharge;
     leaf.pack_per_ah.cells_series = row.cells;
-    leaf.pack_per_ah.cells_parallel = 1;
+    leaf.pack_per_ah.cells_parallel = row.batteries;
     leaf.pack_per_ah.capacity_ah = 1.0;
     leaf.pack_per_ah.ocv = OcvCurve::kLipoTable;
     leaf.pack_per_ah.usable_depth_of_discharge = o.depth_of_discharge;
