@@ -382,8 +382,10 @@ void Search::process(Node node) {
       if (set.size() <= 1) continue;
       std::vector<int> kept;
       std::vector<double> kept_scores;
+      // One copy per domain (the summaries are about a kilobyte): each probe below replaces only
+      // this domain's summary, so the others stay the base's.
+      BoxSummaries s = base;
       for (std::size_t k = 0; k < set.size(); ++k) {
-        BoxSummaries s = base;
         const int i = set[k];
         switch (d) {
           case kPairs: s.pairs = {}; s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]); break;
@@ -493,8 +495,10 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
     double low_bound = kNoScore, high_bound = kNoScore;
     double metric = std::numeric_limits<double>::infinity();
   } best;
+  // A scratch copy of the base (the summaries are about a kilobyte): a child replaces one domain's
+  // summary and puts the base's back after its probe.
+  BoxSummaries s = base;
   auto child_score = [&](int d, const std::vector<int>& items) {
-    BoxSummaries s = base;
     switch (d) {
       case kPairs: s.pairs = {}; for (int i : items) s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]); break;
       case kEscs: s.escs = {}; for (int i : items) s.escs.add(pb_.escs()[static_cast<std::size_t>(i)]); break;
@@ -502,7 +506,15 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
       case kRotors: s.rotors = {}; for (int i : items) s.rotors.add(pb_.rotors()[static_cast<std::size_t>(i)]); break;
       case kDevices: s.devices = {}; for (int i : items) s.devices.add(pb_.devices()[static_cast<std::size_t>(i)]); break;
     }
-    return probe_score(s);
+    const double score = probe_score(s);
+    switch (d) {
+      case kPairs: s.pairs = base.pairs; break;
+      case kEscs: s.escs = base.escs; break;
+      case kFamilies: s.families = base.families; break;
+      case kRotors: s.rotors = base.rotors; break;
+      case kDevices: s.devices = base.devices; break;
+    }
+    return score;
   };
   for (int d = 0; d < kNumDomains; ++d) {
     const auto& set = node.sets[static_cast<std::size_t>(d)];
