@@ -221,7 +221,15 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
   }
   out.feasible = true;
   out.capacity_mAh = best_cap;
-  out.objective = objective_value(setup.objective, p, state_at(p, setup, c, best_cap, 0.0));
+  // The mass and the cost are parts of the state: the same expressions as hover_state's and
+  // design_state's (so the same bits, tested) without the state's square roots and divisions.
+  switch (setup.objective) {
+    case DesignObjective::kMinMass:
+      out.objective = p.mass_fixed_kg + 0.0 + p.battery_intercept_kg + p.battery_slope_kg_per_mAh * best_cap;
+      break;
+    case DesignObjective::kMinCost: out.objective = p.cost_fixed_usd + p.battery_usd_per_mAh * best_cap; break;
+    default: out.objective = objective_value(setup.objective, p, state_at(p, setup, c, best_cap, 0.0)); break;
+  }
   return out;
 }
 

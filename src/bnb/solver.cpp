@@ -178,6 +178,34 @@ class Search {
   std::vector<Entry> best_;
   double cutoff_score_ = kNoScore;
   double pruned_bound_max_ = kNoScore;
+  // Leaves solved and boxes pruned within near_band() of the incumbent of their time (the
+  // incumbent only improves, so finish() filters them by the final one): what could tie with the
+  // optimum (Summary::tied_leaves).
+  double near_band() const { return 1e-9 * std::max(std::abs(inc_score_), 1.0); }
+  bool near(double score) const { return have_inc_ && score >= inc_score_ - near_band(); }
+  std::vector<std::pair<double, Leaf>> near_leaves_;
+  std::vector<std::pair<double, Leaf>> near_boxes_;  // single-leaf boxes
+  double crowded_bound_ = kNoScore;  // the best bound of a larger box pruned near the incumbent
+  // A box pruned at `bound`: node.sets with domain d (if >= 0) narrowed to `items`.
+  void note_pruned(double bound, const Sets& sets, int d = -1, const std::vector<int>* items = nullptr) {
+    if (!near(bound) || bound <= crowded_bound_) return;
+    Leaf leaf{};
+    double leaves = 1;
+    for (int k = 0; k < kNumDomains; ++k) {
+      const auto& set = k == d ? *items : sets[static_cast<std::size_t>(k)];
+      leaves *= static_cast<double>(set.size());
+      leaf.index[static_cast<std::size_t>(k)] = set.empty() ? -1 : set.front();
+    }
+    if (leaves == 1) {
+      near_boxes_.emplace_back(bound, leaf);
+    } else if (leaves <= static_cast<double>(opt_.tie_enumerate_below)) {
+      Sets box = sets;
+      if (d >= 0) box[static_cast<std::size_t>(d)] = *items;
+      enumerate(box);  // its leaves' exact values join near_leaves_
+    } else {
+      crowded_bound_ = bound;
+    }
+  }
   bool stopped_ = false;
   std::string stop_reason_;
   std::priority_queue<Node, std::vector<Node>, NodeOrder> open_;
@@ -205,6 +233,7 @@ void Search::consider_leaf(const Leaf& leaf) {
   ++sum_.leaf_solves;
   if (!r.feasible) return;
   const double score = to_score(setup.objective, r.objective);
+  if (near(score) || !have_inc_) near_leaves_.emplace_back(score, leaf);
   if (cutoff_score_ != kNoScore && !(score > cutoff_score_)) return;
   Entry e{score, DesignPoint{leaf, r.capacity_mAh, r.extra_payload_kg, r.objective}};
   if (full() && !before(e, best_.back())) return;
@@ -396,6 +425,10 @@ void Search::process(Node node) {
         }
         const double score = probe_score(s);
         if (score == kNoScore || prunable(score)) {
+          if (score != kNoScore) {
+            const std::vector<int> one{i};
+            note_pruned(score, node.sets, d, &one);
+          }
           ++sum_.items_removed;
           continue;
         }
@@ -427,6 +460,7 @@ void Search::process(Node node) {
   }
   double bound = std::min(node.bound, to_score(box.objective(), exact.objective));
   if (prunable(bound)) {
+    note_pruned(bound, node.sets);
     ++sum_.pruned_nodes;
     return;
   }
@@ -452,6 +486,7 @@ void Search::process(Node node) {
     sum_.seconds_leaves += seconds_since(t1);
   }
   if (prunable(bound)) {
+    note_pruned(bound, node.sets);
     ++sum_.pruned_nodes;  // the rounded leaf meets the node's bound: no NLP needed
     return;
   }
@@ -480,6 +515,7 @@ void Search::process(Node node) {
     }
   }
   if (prunable(bound)) {
+    note_pruned(bound, node.sets);
     ++sum_.pruned_nodes;
     return;
   }
@@ -599,6 +635,7 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
       continue;
     }
     if (prunable(child_bound)) {
+      note_pruned(child_bound, node.sets, best.domain, side == 0 ? &best.low : &best.high);
       ++sum_.pruned_nodes;
       continue;
     }
@@ -655,6 +692,7 @@ void Search::run_branch_and_bound() {
       break;
     }
     if (prunable(node.bound)) {
+      note_pruned(node.bound, node.sets);
       ++sum_.pruned_nodes;
       continue;
     }
@@ -691,6 +729,18 @@ void Search::finish() {
     sum_.gap = (bound - inc_score_) / std::max(std::abs(inc_score_), 1e-12);
     sum_.message = sum_.solver == SolverKind::kEnumerate ? "every leaf solved"
                                                          : "search finished: every node pruned or enumerated";
+    if (opt_.top == 1 && !near(crowded_bound_) && !(open_bound != kNoScore && near(open_bound))) {
+      const Leaf& inc = best_.front().point.leaf;
+      sum_.ties_known = true;
+      for (const auto* list : {&near_leaves_, &near_boxes_}) {
+        for (const auto& [score, leaf] : *list) {
+          if (leaf == inc || !near(score)) continue;
+          if (std::find(sum_.tied_leaves.begin(), sum_.tied_leaves.end(), leaf) == sum_.tied_leaves.end()) {
+            sum_.tied_leaves.push_back(leaf);
+          }
+        }
+      }
+    }
   } else if (cutoff_score_ != kNoScore) {
     sum_.status = SolveStatus::kCutoff;
     sum_.gap = std::numeric_limits<double>::infinity();

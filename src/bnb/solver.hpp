@@ -25,6 +25,7 @@
 
 #include <functional>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +77,10 @@ struct SolverOptions {
   double relative_gap = 1e-9;        // stop when (bound - best) / max(|best|, 1e-12) <= this
   double absolute_gap = 1e-12;       // ... or bound - best <= this (objective units)
   long enumerate_below = 48;         // nodes with at most this many leaves are enumerated
+  // Summary::alone: nodes pruned within 1e-9 of the incumbent with at most this many leaves are
+  // enumerated (the node where the optimum is found often has its bound); 0: alone stays false
+  // whenever such a node is pruned.
+  long tie_enumerate_below = 0;
   int propagation_rounds = 4;        // probing passes per node
   // The N best distinct designs (by catalogue choice, one capacity each), best first; ties broken
   // by catalogue order. With top > 1 nothing that could tie the N-th is pruned, so the list is
@@ -184,6 +189,12 @@ struct Summary {
   double objective = 0;      // of best; NaN when none
   double best_bound = 0;     // objective units; for min-objectives a lower bound
   double gap = 0;            // relative; 0 when proved optimal, inf when no design
+  // The leaves that could tie with the optimum: when ties_known, tied_leaves lists every other
+  // leaf whose value comes within 1e-9 (relative) of it; the rest are worse by more (every box
+  // pruned within that band was solved leaf by leaf; see SolverOptions::tie_enumerate_below).
+  // Top 1 and a finished search only. The Pareto fronts use it to spare their tie-break solve.
+  bool ties_known = false;
+  std::vector<Leaf> tied_leaves;
   double combinations = 0;   // leaves of the problem
   long nodes = 0;            // nodes processed (bnb) / leaves visited (enumerate)
   long leaf_solves = 0;      // leaves solved exactly (bracketing, or the certified leaf solve)

@@ -93,7 +93,20 @@ enum class Outcome { kFound, kCutoff, kInfeasible, kLimit };
 struct SolveResult {
   Outcome outcome = Outcome::kLimit;
   int index = -1;
+  // Every leaf that could tie with the optimum (within 1e-9 relative, wider than settle()'s cut
+  // for every objective's units) is known: the branch-and-bound's Summary::tied_leaves, when
+  // the leaf has one design per value of the objective (so only other leaves can tie).
+  bool ties_known = false;
+  std::vector<bnb::Leaf> tied_leaves;
 };
+
+// Objectives where a leaf's designs differ in value (capacity <-> mass is one to one; equal
+// flight times on both sides of the peak differ in mass): not cost (a free battery), payload
+// (two variables) or the screening score.
+bool one_design_per_value(DesignObjective o) {
+  return o == DesignObjective::kMinMass || o == DesignObjective::kMinEmptyMass ||
+         o == DesignObjective::kMaxFlightTime || o == DesignObjective::kMaxThrustMargin;
+}
 
 bool same_design(const bnb::DesignPoint& a, const bnb::DesignPoint& b) {
   auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max({1.0, std::abs(x), std::abs(y)}); };
@@ -223,6 +236,7 @@ class Engine {
     if (auto st = pb_.set_parameters(prm); !st) throw HeliodroneError(st.error());
     bnb::SolverOptions so;
     so.nlp = opt_.nlp;
+    so.tie_enumerate_below = 256;  // so that Summary::tied_leaves can spare settle() its solve
     so.time_limit_s = std::max(1.0, opt_.time_limit_s - elapsed());
     so.active_tolerance = opt_.active_tolerance;
     for (const auto& l : incumbents) so.incumbents.push_back(bnb::DesignPoint{l, 0, 0, 0});
@@ -235,6 +249,11 @@ class Engine {
     stats_.node_solves += sum.node_solves;
     if (sum.best && sum.design) {
       res.outcome = Outcome::kFound;
+      if (pb_.closed_form() && one_design_per_value(prm.objective) && sum.status == bnb::SolveStatus::kOptimal &&
+          sum.ties_known) {
+        res.ties_known = true;
+        res.tied_leaves = sum.tied_leaves;
+      }
       for (std::size_t i = 0; i < pool_.size(); ++i) {
         if (same_design(pool_[i].point, *sum.best)) {
           res.index = static_cast<int>(i);
@@ -267,7 +286,8 @@ class Engine {
 
   // The slack test (see the header): a design as good in the optimised objective and better in a
   // constrained one replaces the point.
-  int settle(int idx, const Vec& eps) {
+  int settle(int idx, const Vec& eps, const SolveResult* found = nullptr) {
+    if (found && found->ties_known && !could_settle(idx, eps, found->tied_leaves)) return idx;
     for (int round = 0; round < 4; ++round) {
       bool replaced = false;
       for (std::size_t j = 1; j < m_ && !replaced; ++j) {
@@ -287,11 +307,30 @@ class Engine {
     return idx;
   }
 
+  // Whether settle()'s solves could find anything: only the point's own leaf and the leaves that
+  // tie with it can meet its cut, so their exact leaf solves at its epsilons decide (the full
+  // solve runs only when one of them meets the cut).
+  bool could_settle(int idx, const Vec& eps, const std::vector<bnb::Leaf>& tied) {
+    const Pt& pt = pool_[static_cast<std::size_t>(idx)];
+    const double cut = pt.y[0] + 1e-12 * std::max(std::abs(pt.y[0]), 1.0);
+    std::vector<bnb::Leaf> candidates = tied;
+    candidates.push_back(pt.point.leaf);
+    for (std::size_t j = 1; j < m_; ++j) {
+      const double scale = scale_[j] > 0 ? scale_[j] : std::max(std::abs(pt.y[j]), 1e-6);
+      Vec e = eps;
+      e[j] = std::min(eps[j], pt.y[j] - 1e-7 * scale);
+      for (const auto& leaf : candidates) {
+        if (leaf_value(leaf, e).y0 <= cut) return true;
+      }
+    }
+    return false;
+  }
+
   // Solve the optimised objective at eps and settle; the front point (or -1) and the outcome.
   SolveResult front_solve(const Vec& eps, const std::vector<bnb::Leaf>& incumbents, std::optional<double> cutoff_y) {
     SolveResult r = solve(0, eps, incumbents, cutoff_y);
     if (r.outcome != Outcome::kFound) return r;
-    r.index = settle(r.index, eps);
+    r.index = settle(r.index, eps, &r);
     Pt& pt = pool_[static_cast<std::size_t>(r.index)];
     pt.member = true;
     if (m_ == 2) pt.e_max = std::max(pt.e_max, std::max(eps[1], pt.y[1]));

@@ -94,6 +94,12 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
     setup.capacity_max_mAh = u(10000, 60000);
     setup.extra_payload_max_kg = setup.objective == DesignObjective::kMaxPayload ? u(1, 20) : 0;
     const auto r = relaxed_solve(p, setup, c);
+    if (r.feasible) {
+      // The objective is the state's at the solution, to the bit (relaxed_solve shortcuts the
+      // mass and cost objectives).
+      EXPECT_EQ(r.objective, objective_value(setup.objective, p, state_at(p, setup, c, r.capacity_mAh, r.extra_payload_kg)))
+          << "trial " << trial;
+    }
     // Grid.
     double best = -1e300;
     const int n_cap = 1500, n_pay = setup.objective == DesignObjective::kMaxPayload ? 150 : 1;
