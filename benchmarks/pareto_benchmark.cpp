@@ -23,6 +23,7 @@
 // default 1e-3 sample without being a better front.
 // --quick skips 10^6; --only-1e6 runs it alone; --max-factor 10 leaves out the 100x rows (on 10^6
 // they take some 20 min).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -56,6 +57,9 @@ struct Shared {
   std::vector<double> penalty_base, penalty_scale;  // min-form, per objective
   std::vector<int> free_domains;  // the catalogue choices with more than one item (NSGA-II refuses lb == ub)
   long evaluations = 0;
+  // A copy of the problem's setup that each fitness call narrows to its leaf's capacities
+  // (set_leaf_capacities: copying the limits per call would slow the peer down, not us).
+  bnb::SolveSetup scratch;
 };
 
 struct DroneFront {
@@ -75,7 +79,8 @@ struct DroneFront {
     };
     DesignProperties<double> props;
     if (!pb.leaf_properties(leaf, props)) return penalised(10);
-    const auto setup = pb.leaf_setup(leaf);
+    bnb::SolveSetup& setup = s->scratch;
+    pb.set_leaf_capacities(leaf, setup);
     const double cap = x[0];
     double violation = 0;
     if (cap < setup.capacity_min_mAh) violation += (setup.capacity_min_mAh - cap) / setup.capacity_min_mAh;
@@ -183,9 +188,17 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
                seconds_since(t0) / g_profile, evaluations, hv);
     return;
   }
-  const auto t0 = Clock::now();
-  const auto front = pareto::design_front(pb, objs, o);
-  const double ours_s = seconds_since(t0);
+  // Ours: the median of five runs (the same deterministic front each time; the first run also
+  // pays for first-touch page faults and lazy symbol binding, which NSGA-II's runs, after it, do not).
+  pareto::DesignFront front;
+  std::vector<double> times;
+  for (int k = 0; k < 5; ++k) {
+    const auto t0 = Clock::now();
+    front = pareto::design_front(pb, objs, o);
+    times.push_back(seconds_since(t0));
+  }
+  std::sort(times.begin(), times.end());
+  const double ours_s = times[times.size() / 2];
   if (front.status != pareto::FrontStatus::kFront) {
     fmt::print("{}: no front ({})\n", name, front.message);
     return;
@@ -194,6 +207,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   for (std::size_t j = 0; j < objs.size(); ++j) ref.push_back(pareto::to_min_form(objs[j], front.hypervolume.reference[j]));
   Shared s;
   s.pb = &pb;
+  s.scratch = pb.setup();
   s.objectives = objs;
   for (int d = 0; d < bnb::kNumDomains; ++d) {
     if (pb.domain_size(static_cast<bnb::Domain>(d)) > 1) s.free_domains.push_back(d);

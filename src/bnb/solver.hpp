@@ -77,9 +77,9 @@ struct SolverOptions {
   double relative_gap = 1e-9;        // stop when (bound - best) / max(|best|, 1e-12) <= this
   double absolute_gap = 1e-12;       // ... or bound - best <= this (objective units)
   long enumerate_below = 48;         // nodes with at most this many leaves are enumerated
-  // Summary::alone: nodes pruned within 1e-9 of the incumbent with at most this many leaves are
-  // enumerated (the node where the optimum is found often has its bound); 0: alone stays false
-  // whenever such a node is pruned.
+  // Summary::ties_known: nodes pruned within 1e-9 of the incumbent with at most this many leaves
+  // are enumerated (the node where the optimum is found often has its bound); 0: ties_known stays
+  // false whenever such a node is pruned.
   long tie_enumerate_below = 0;
   int propagation_rounds = 4;        // probing passes per node
   // The N best distinct designs (by catalogue choice, one capacity each), best first; ties broken
