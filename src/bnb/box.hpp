@@ -87,8 +87,8 @@ struct Box {
   }
 };
 
-inline RelaxedSolution relaxed_solve(const Box& box, const PhysicsConstants& c) {
-  return relaxed_solve(box.props, *box.base, c, box.capacity);
+inline RelaxedSolution relaxed_solve(const Box& box, const PhysicsConstants& c, double prune_below_score = -kUnlimited) {
+  return relaxed_solve(box.props, *box.base, c, box.capacity, prune_below_score);
 }
 
 Box combine(const Problem& problem, const BoxSummaries& s);

@@ -34,8 +34,7 @@ Reduced reduce(const DesignProperties<double>& p, const ConstraintLimits& limits
   for (const auto& d : constraint_table()) {
     if (limits.on(d.id) && applies(d.id, p)) reduce_constraint(d.id, p, limits.limit(d.id), in, r.lim);
   }
-  finish_reduction(r.lim);
-  return r;
+  return r;  // finish_reduction is the caller's (after its early exit)
 }
 
 struct Interval {
@@ -143,10 +142,35 @@ Candidates step_candidates(double x, double lo, double hi, double step) {
 }  // namespace
 
 RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c,
-                              CapacityRange capacity) {
+                              CapacityRange capacity, double prune_below_score) {
   RelaxedSolution out;
-  const Reduced r = reduce(p, setup.limits, c);
+  Reduced r = reduce(p, setup.limits, c);
   if (!(r.b > 0) || !(r.kc > 0) || !std::isfinite(r.kc) || r.lim.infeasible) return out;
+  if ((setup.objective == DesignObjective::kMinMass || setup.objective == DesignObjective::kMinCost) &&
+      prune_below_score > -kUnlimited && !(r.lim.payload_lower_kg > 0)) {
+    // A bound without the roots: m^1.5 <= gamma15 C with m = a0 + b C holds from the smallest
+    // feasible capacity C1 on, the least fixed point of g(C) = (a0 + b C)^1.5 / gamma15; g rises,
+    // so iterating it from below (C = 0, then the smallest pack) stays below C1. The mass and
+    // the cost are at least their values there; when that cannot reach the caller's threshold
+    // the node is pruned on it.
+    double cap = capacity.min_mAh;
+    if (std::isfinite(r.lim.gamma15) && r.lim.gamma15 > 0) {
+      for (int k = 0; k < 3; ++k) {
+        const double m = r.a0 + r.b * cap;
+        cap = std::max(cap, m * std::sqrt(m) / r.lim.gamma15);
+      }
+    }
+    const double objective = setup.objective == DesignObjective::kMinMass ? r.a0 + r.b * cap
+                                                                           : p.cost_fixed_usd + p.battery_usd_per_mAh * cap;
+    if (-objective < prune_below_score) {
+      out.feasible = true;
+      out.bound_only = true;
+      out.capacity_mAh = cap;
+      out.objective = objective;
+      return out;
+    }
+  }
+  finish_reduction(r.lim);
 
   if (setup.objective == DesignObjective::kMaxScreeningScore) {
     // No continuous variable: every listed capacity must be feasible; the score is the mean.

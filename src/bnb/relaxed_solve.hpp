@@ -34,6 +34,7 @@ struct RelaxedSolution {
   double objective = 0;  // in the objective's own units (min, kg, USD)
   double capacity_mAh = 0;
   double extra_payload_kg = 0;
+  bool bound_only = false;  // objective is a bound below the caller's threshold, not the optimum
 };
 
 // The capacities a solve may take (a node's packs narrow the setup's range).
@@ -42,8 +43,11 @@ struct CapacityRange {
 };
 
 // Exact solve at fixed properties. Deterministic; no allocation beyond the result.
+// With `prune_below_score` (a score: the objective for max-objectives, minus it for min ones),
+// a min-mass or min-cost solve may return early with bound_only set and an objective that bounds
+// the solve's optimum but scores below the threshold (a node the caller prunes anyway).
 RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup, const PhysicsConstants& c,
-                              CapacityRange capacity);
+                              CapacityRange capacity, double prune_below_score = -kUnlimited);
 inline RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetup& setup,
                                      const PhysicsConstants& c) {
   return relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh});

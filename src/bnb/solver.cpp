@@ -182,6 +182,12 @@ class Search {
   // incumbent only improves, so finish() filters them by the final one): what could tie with the
   // optimum (Summary::tied_leaves).
   double near_band() const { return 1e-9 * std::max(std::abs(inc_score_), 1.0); }
+  // Scores below this are pruned without a second look, and are not near() the incumbent: a
+  // node solve may stop at a bound below it (relaxed_solve's prune_below_score).
+  double prune_threshold() const {
+    if (opt_.top != 1) return kNoScore;
+    return std::max(have_inc_ ? inc_score_ - near_band() : kNoScore, cutoff_score_);
+  }
   bool near(double score) const { return have_inc_ && score >= inc_score_ - near_band(); }
   std::vector<std::pair<double, Leaf>> near_leaves_;
   std::vector<std::pair<double, Leaf>> near_boxes_;  // single-leaf boxes
@@ -319,7 +325,7 @@ void Search::run_enumeration() {
 double Search::probe_score(const BoxSummaries& s) const {
   const Box box = combine(pb_, s);
   if (!box.compatible) return kNoScore;
-  const RelaxedSolution r = relaxed_solve(box, pb_.node_constants());
+  const RelaxedSolution r = relaxed_solve(box, pb_.node_constants(), prune_threshold());
   ++sum_.node_solves;
   return r.feasible ? to_score(box.objective(), r.objective) : kNoScore;
 }
@@ -452,7 +458,7 @@ void Search::process(Node node) {
     ++sum_.infeasible_nodes;
     return;
   }
-  const RelaxedSolution exact = relaxed_solve(box, pb_.node_constants());
+  const RelaxedSolution exact = relaxed_solve(box, pb_.node_constants(), prune_threshold());
   ++sum_.node_solves;
   if (!exact.feasible) {
     ++sum_.infeasible_nodes;

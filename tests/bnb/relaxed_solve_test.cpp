@@ -66,7 +66,7 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
   std::mt19937_64 rng(42);
   auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   const PhysicsConstants c;
-  int feasible = 0;
+  int feasible = 0, early_exits = 0;
   for (int trial = 0; trial < 150; ++trial) {
     DesignProperties<double> p;
     p.mass_fixed_kg = u(2, 15);
@@ -99,6 +99,25 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
       // mass and cost objectives).
       EXPECT_EQ(r.objective, objective_value(setup.objective, p, state_at(p, setup, c, r.capacity_mAh, r.extra_payload_kg)))
           << "trial " << trial;
+      // With a threshold above the optimum's score, an early exit must bound the optimum and score
+      // below the threshold; with one below it, the solve is the full one.
+      const double score = to_score(setup.objective, r.objective);
+      for (double above : {1e-3, 0.05, 0.3}) {
+        const double threshold = score + above * std::abs(score);
+        const auto q = relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh}, threshold);
+        ASSERT_TRUE(q.feasible) << "trial " << trial;
+        if (!q.bound_only) {
+          EXPECT_EQ(q.objective, r.objective) << "trial " << trial;
+          continue;
+        }
+        ++early_exits;
+        EXPECT_LT(to_score(setup.objective, q.objective), threshold) << "trial " << trial;
+        EXPECT_GE(to_score(setup.objective, q.objective), score) << "trial " << trial;
+      }
+      const auto q = relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh},
+                                   score - 1e-9 * std::abs(score));
+      EXPECT_FALSE(q.bound_only) << "trial " << trial;
+      EXPECT_EQ(q.objective, r.objective) << "trial " << trial;
     }
     // Grid.
     double best = -1e300;
@@ -137,6 +156,7 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
     EXPECT_LE(score, best + 0.01 * std::abs(best) + pay_step) << "trial " << trial;
   }
   EXPECT_GE(feasible, 30);
+  EXPECT_GE(early_exits, 20);  // min-mass and min-cost trials with thresholds well above the optimum
 }
 
 TEST(RelaxationNlp, DualDerivativesMatchFiniteDifferences) {
