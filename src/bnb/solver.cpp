@@ -415,8 +415,7 @@ void Search::process(Node node) {
       auto& scores = probes[static_cast<std::size_t>(d)];
       scores.assign(set.size(), kNoScore);
       if (set.size() <= 1) continue;
-      std::vector<int> kept;
-      std::vector<double> kept_scores;
+      std::size_t kept = 0;  // the items kept move to the front of the set, their scores with them
       // One copy per domain (the summaries are about a kilobyte): each probe below replaces only
       // this domain's summary, so the others stay the base's.
       BoxSummaries s = base;
@@ -431,19 +430,20 @@ void Search::process(Node node) {
         }
         const double score = probe_score(s);
         if (score == kNoScore || prunable(score)) {
-          if (score != kNoScore) {
+          if (score != kNoScore && near(score)) {
             const std::vector<int> one{i};
             note_pruned(score, node.sets, d, &one);
           }
           ++sum_.items_removed;
           continue;
         }
-        kept.push_back(i);
-        kept_scores.push_back(score);
+        set[kept] = i;
+        scores[kept] = score;
+        ++kept;
       }
-      if (kept.size() != set.size()) changed = true;
-      set = std::move(kept);
-      scores = std::move(kept_scores);
+      if (kept != set.size()) changed = true;
+      set.resize(kept);
+      scores.resize(kept);
       if (set.empty()) {
         ++sum_.infeasible_nodes;
         sum_.seconds_propagation += seconds_since(t0);
@@ -537,16 +537,23 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
     double low_bound = kNoScore, high_bound = kNoScore;
     double metric = std::numeric_limits<double>::infinity();
   } best;
+  std::vector<char> best_in_low;  // the best split so far, by position in its domain's set
   // A scratch copy of the base (the summaries are about a kilobyte): a child replaces one domain's
-  // summary and puts the base's back after its probe.
+  // summary and puts the base's back after its probe. The child is the items of the set at the
+  // positions where in_low equals `low` (no item lists are built for the splits not taken).
   BoxSummaries s = base;
-  auto child_score = [&](int d, const std::vector<int>& items) {
+  auto child_score = [&](int d, const std::vector<int>& set, const std::vector<char>& in_low, bool low) {
+    auto each = [&](auto&& add) {
+      for (std::size_t k = 0; k < set.size(); ++k) {
+        if ((in_low[k] != 0) == low) add(static_cast<std::size_t>(set[k]));
+      }
+    };
     switch (d) {
-      case kPairs: s.pairs = {}; for (int i : items) s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]); break;
-      case kEscs: s.escs = {}; for (int i : items) s.escs.add(pb_.escs()[static_cast<std::size_t>(i)]); break;
-      case kFamilies: s.families = {}; for (int i : items) s.families.add(pb_.families()[static_cast<std::size_t>(i)]); break;
-      case kRotors: s.rotors = {}; for (int i : items) s.rotors.add(pb_.rotors()[static_cast<std::size_t>(i)]); break;
-      case kDevices: s.devices = {}; for (int i : items) s.devices.add(pb_.devices()[static_cast<std::size_t>(i)]); break;
+      case kPairs: s.pairs = {}; each([&](std::size_t i) { s.pairs.add(pb_.pairs()[i]); }); break;
+      case kEscs: s.escs = {}; each([&](std::size_t i) { s.escs.add(pb_.escs()[i]); }); break;
+      case kFamilies: s.families = {}; each([&](std::size_t i) { s.families.add(pb_.families()[i]); }); break;
+      case kRotors: s.rotors = {}; each([&](std::size_t i) { s.rotors.add(pb_.rotors()[i]); }); break;
+      case kDevices: s.devices = {}; each([&](std::size_t i) { s.devices.add(pb_.devices()[i]); }); break;
     }
     const double score = probe_score(s);
     switch (d) {
@@ -609,15 +616,18 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
                        [&](std::size_t a, std::size_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
       std::fill(in_low.begin(), in_low.end(), 0);
       for (std::size_t k = 0; k < half; ++k) in_low[order[k]] = 1;
-      std::vector<int> low, high;
-      low.reserve(half);
-      high.reserve(set.size() - half);
-      for (std::size_t k = 0; k < set.size(); ++k) (in_low[k] ? low : high).push_back(set[k]);
-      const double lb = child_score(d, low), hb = child_score(d, high);
+      const double lb = child_score(d, set, in_low, true), hb = child_score(d, set, in_low, false);
       // Prefer the split whose better child has the lowest bound (it tightens the search most).
       const double metric = std::max(lb, hb);
-      if (metric < best.metric) best = Choice{d, std::move(low), std::move(high), lb, hb, metric};
+      if (metric < best.metric) {
+        best = Choice{d, {}, {}, lb, hb, metric};
+        best_in_low = in_low;
+      }
     }
+  }
+  if (best.domain >= 0) {
+    const auto& set = node.sets[static_cast<std::size_t>(best.domain)];
+    for (std::size_t k = 0; k < set.size(); ++k) (best_in_low[k] ? best.low : best.high).push_back(set[k]);
   }
   if (best.domain < 0) {
     // Every domain's items look alike to the keys: split the largest domain by index.
@@ -630,8 +640,10 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
     best.domain = d;
     best.low.assign(set.begin(), set.begin() + static_cast<long>(half));
     best.high.assign(set.begin() + static_cast<long>(half), set.end());
-    best.low_bound = child_score(d, best.low);
-    best.high_bound = child_score(d, best.high);
+    std::vector<char> in_low(set.size(), 0);
+    std::fill(in_low.begin(), in_low.begin() + static_cast<long>(half), 1);
+    best.low_bound = child_score(d, set, in_low, true);
+    best.high_bound = child_score(d, set, in_low, false);
   }
   std::vector<Node> children;
   for (int side = 0; side < 2; ++side) {
