@@ -22,10 +22,11 @@ Reduced reduce(const DesignProperties<double>& p, const ConstraintLimits& limits
   r.a0 = p.mass_fixed_kg + p.battery_intercept_kg;
   r.b = p.battery_slope_kg_per_mAh;
   const double g = c.gravity_m_s2;
-  const double rotor_k = std::sqrt(2.0 * c.air_density_kg_m3 * p.disk_area_m2) * c.figure_of_merit * p.voltage_v;
   ReductionInputs in;
+  // I_motor = km m^1.5, km = (g / n)^1.5 / (sqrt(2 rho A) M V), with one square root.
   const double g_per_rotor = g / p.rotors;
-  in.km = g_per_rotor * std::sqrt(g_per_rotor) / rotor_k;  // I_motor = km m^1.5
+  in.km = std::sqrt(g_per_rotor * g_per_rotor * g_per_rotor / (2.0 * c.air_density_kg_m3 * p.disk_area_m2)) /
+          (c.figure_of_merit * p.voltage_v);
   in.kc = p.rotors * in.km / c.motor_current_share;
   in.thrust_factor_2to1 = limits.thrust_factor_2to1();
   in.depth_of_discharge = c.depth_of_discharge;
@@ -153,21 +154,24 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
     // so iterating it from below (C = 0, then the smallest pack) stays below C1. The mass and
     // the cost are at least their values there; when that cannot reach the caller's threshold
     // the node is pruned on it.
+    const bool mass = setup.objective == DesignObjective::kMinMass;
+    auto objective_at = [&](double cap) {
+      return mass ? r.a0 + r.b * cap : p.cost_fixed_usd + p.battery_usd_per_mAh * cap;
+    };
     double cap = capacity.min_mAh;
-    if (std::isfinite(r.lim.gamma15) && r.lim.gamma15 > 0) {
-      for (int k = 0; k < 3; ++k) {
-        const double m = r.a0 + r.b * cap;
-        cap = std::max(cap, m * std::sqrt(m) / r.lim.gamma15);
+    const bool iterate = std::isfinite(r.lim.gamma15) && r.lim.gamma15 > 0;
+    const double inv_gamma15 = iterate ? 1.0 / r.lim.gamma15 : 0.0;
+    for (int k = 0;; ++k) {
+      if (-objective_at(cap) < prune_below_score) {
+        out.feasible = true;
+        out.bound_only = true;
+        out.capacity_mAh = cap;
+        out.objective = objective_at(cap);
+        return out;
       }
-    }
-    const double objective = setup.objective == DesignObjective::kMinMass ? r.a0 + r.b * cap
-                                                                           : p.cost_fixed_usd + p.battery_usd_per_mAh * cap;
-    if (-objective < prune_below_score) {
-      out.feasible = true;
-      out.bound_only = true;
-      out.capacity_mAh = cap;
-      out.objective = objective;
-      return out;
+      if (!iterate || k == 3) break;
+      const double m = r.a0 + r.b * cap;
+      cap = std::max(cap, m * std::sqrt(m) * inv_gamma15);
     }
   }
   finish_reduction(r.lim);
