@@ -150,10 +150,11 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
   if ((setup.objective == DesignObjective::kMinMass || setup.objective == DesignObjective::kMinCost) &&
       prune_below_score > -kUnlimited && !(r.lim.payload_lower_kg > 0)) {
     // A bound without the roots: m^1.5 <= gamma15 C with m = a0 + b C holds from the smallest
-    // feasible capacity C1 on, the least fixed point of g(C) = (a0 + b C)^1.5 / gamma15; g rises,
-    // so iterating it from below (C = 0, then the smallest pack) stays below C1. The mass and
-    // the cost are at least their values there; when that cannot reach the caller's threshold
-    // the node is pruned on it.
+    // feasible capacity C1 on, the first zero of the convex h(C) = (a0 + b C)^1.5 / gamma15 - C.
+    // Newton's steps on a convex function from the left of that zero (where h > 0 and falls)
+    // stay left of it, so every iterate bounds C1 from below (from the smallest pack up). The
+    // mass and the cost are at least their values there; when that cannot reach the caller's
+    // threshold the node is pruned on it.
     const bool mass = setup.objective == DesignObjective::kMinMass;
     auto objective_at = [&](double cap) {
       return mass ? r.a0 + r.b * cap : p.cost_fixed_usd + p.battery_usd_per_mAh * cap;
@@ -170,8 +171,10 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
         return out;
       }
       if (!iterate || k == 3) break;
-      const double m = r.a0 + r.b * cap;
-      cap = std::max(cap, m * std::sqrt(m) * inv_gamma15);
+      const double m = r.a0 + r.b * cap, root_m = std::sqrt(m);
+      const double h = m * root_m * inv_gamma15 - cap, slope = 1.5 * r.b * root_m * inv_gamma15 - 1.0;
+      if (!(h > 0) || !(slope < 0)) break;  // feasible here already, or past the fall: no better bound
+      cap -= h / slope;
     }
   }
   finish_reduction(r.lim);
