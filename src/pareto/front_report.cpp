@@ -126,8 +126,8 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
       data += "\n\n";
       const bool title = !titled[c] && c < kLegendMax;
       titled[c] = true;
-      add(fmt::format("{} index {} with {} lw 2.5 pt 7 ps 0.6 lc rgb '{}' {}", dat, index++,
-                      s.continuous ? "lines" : "linespoints", kColours[c % kNumColours],
+      add(fmt::format("{} index {} with {} lw 2.5 lc rgb '{}' {}", dat, index++,
+                      s.continuous ? "lines" : "linespoints pt 7 ps 0.6", kColours[c % kNumColours],
                       title ? "title " + quoted(s.combination) : std::string("notitle")));
     }
     data += "# points\n";
@@ -155,7 +155,9 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
   if (p.knee >= 0 && p.knee < static_cast<int>(p.points.size())) {
     const auto& v = p.points[static_cast<std::size_t>(p.knee)];
     data += fmt::format("# knee\n{:.9g} {:.9g}\n\n\n", v[0], v[1]);
-    add(fmt::format("{} index {} with points pt 6 ps 3 lw 2.5 lc rgb '#c62828' title {}", dat, index++,
+    // The legend's sample is a smaller ring (the plot's would overflow the legend's box).
+    add(fmt::format("{} index {} with points pt 6 ps 3 lw 2.5 lc rgb '#c62828' notitle", dat, index++));
+    add(fmt::format("keyentry with points pt 6 ps 1.4 lw 2.5 lc rgb '#c62828' title {}",
                     quoted(fmt::format("knee: {:.6g} {}, {:.6g} {}", v[0], pareto_objective_def(p.objectives[0]).unit,
                                        v[1], pareto_objective_def(p.objectives[1]).unit))));
   }
