@@ -42,7 +42,50 @@ std::vector<std::size_t> nondominated(const std::vector<Vec>& points, const Vec&
     std::sort(out.begin(), out.end());
     return out;
   }
+  // Every way out needs a j that weakly dominates i within tol. In 2-D those j have y0 <= y0_i +
+  // t0, a prefix of the order by y0: when the least y1 there (i left out) exceeds y1_i + t1,
+  // i stays without the pairwise scan (the fronts call this once per switch round).
+  std::vector<char> clear(points.size(), 0);
+  if (points.size() > 16 && points.front().size() == 2) {
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return points[a][0] < points[b][0]; });
+    // Prefix minima of y1: the least and the second least, with the least's index.
+    std::vector<double> least(points.size()), second(points.size());
+    std::vector<std::size_t> least_at(points.size());
+    double l = std::numeric_limits<double>::infinity(), s2 = l;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const double y = points[order[k]][1];
+      if (y < l) {
+        s2 = l;
+        l = y;
+        at = order[k];
+      } else if (y < s2) {
+        s2 = y;
+      }
+      least[k] = l;
+      second[k] = s2;
+      least_at[k] = at;
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double reach = points[i][0] + tol[0];
+      const auto end = std::upper_bound(order.begin(), order.end(), reach,
+                                        [&](double v, std::size_t k) { return v < points[k][0]; });
+      if (end == order.begin()) {
+        clear[i] = 1;
+        continue;
+      }
+      const auto k = static_cast<std::size_t>(end - order.begin()) - 1;
+      const double best_other = least_at[k] == i ? second[k] : least[k];
+      if (best_other > points[i][1] + tol[1]) clear[i] = 1;
+    }
+  }
   for (std::size_t i = 0; i < points.size(); ++i) {
+    if (clear[i]) {
+      out.push_back(i);
+      continue;
+    }
     bool keep = true;
     for (std::size_t j = 0; j < points.size() && keep; ++j) {
       if (j == i) continue;

@@ -74,6 +74,32 @@ TEST(Front, ExactFilterEqualsThePairwiseOne) {
   }
 }
 
+TEST(Front, TheTwoDimensionalPrefilterKeepsThePairwiseAnswer) {
+  // nondominated() skips the pairwise scan for 2-D points no other can reach; the answer must be
+  // the pairwise rule's (dominated within tol, or a later duplicate within tol), here written out.
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> u(0, 30);
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<Vec> pts(17 + rng() % 120, Vec(2));
+    for (auto& p : pts) {
+      const double x = u(rng) * 0.1;
+      p = {x, trial % 2 ? 3.0 - x + u(rng) * 0.02 : u(rng) * 0.1};  // near a front, or scattered
+    }
+    const Vec tol{trial % 3 == 0 ? 0.05 : 1e-9, trial % 3 == 1 ? 0.05 : 1e-9};
+    std::vector<std::size_t> expected;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      bool keep = true;
+      for (std::size_t j = 0; j < pts.size() && keep; ++j) {
+        if (j == i) continue;
+        if (dominates(pts[j], pts[i], tol)) keep = false;
+        if (j < i && weakly_dominates(pts[j], pts[i], tol) && weakly_dominates(pts[i], pts[j], tol)) keep = false;
+      }
+      if (keep) expected.push_back(i);
+    }
+    EXPECT_EQ(nondominated(pts, tol), expected) << "trial " << trial;
+  }
+}
+
 TEST(Front, KneeIsTheBulgeTowardTheIdeal) {
   // A convex front with an obvious elbow at (1, 1) between (0, 10) and (10, 0).
   const std::vector<Vec> pts{{0, 10}, {0.5, 3}, {1, 1}, {3, 0.5}, {10, 0}};
