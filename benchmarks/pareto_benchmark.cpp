@@ -247,7 +247,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   fmt::print("  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   (--hv-tolerance 1e-5: the same front sampled finer)\n",
              "ours, finer", tight.stats.evaluations(), tight_s, tight.points.size(), tight_hv,
              tight_hv / front.hypervolume.value);
-  auto row = [&](const std::string& label, std::vector<PeerRun> runs) {
+  auto row = [&](const std::string& label, std::vector<PeerRun> runs, const std::vector<double>& paired = {}) {
     PeerRun mean;
     double worst = 0, best = 0;
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -265,13 +265,30 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
                label, mean.evaluations / n, mean.seconds / n, mean.points / n, mean.hv / n,
                mean.hv / n / front.hypervolume.value, runs.size(), worst / front.hypervolume.value,
                best / front.hypervolume.value, mean.hv / n / tight_hv, mean.seconds / n / ours_s);
+    if (!paired.empty()) {
+      auto r = paired;
+      std::sort(r.begin(), r.end());
+      fmt::print("  {:<28} paired with a run of ours just before each seed: NSGA-II's time / ours {:.1f}x (median; "
+                 "{:.1f}x to {:.1f}x)\n",
+                 "", r[r.size() / 2], r.front(), r.back());
+    }
     std::fflush(stdout);
   };
   for (long factor : {1L, 10L, 100L}) {
     if (factor > max_factor) continue;
     std::vector<PeerRun> runs;
-    for (int k = 0; k < seeds; ++k) runs.push_back(nsga2_budget(s, budget * factor, 1000u + static_cast<unsigned>(k), ref));
-    row(fmt::format("NSGA-II, {}x our budget", factor), runs);
+    std::vector<double> paired;  // at 1x: each seed's time over a run of ours just before it (the VM's speed drifts)
+    for (int k = 0; k < seeds; ++k) {
+      double ours_k = 0;
+      if (factor == 1) {
+        const auto t0 = Clock::now();
+        (void)pareto::design_front(pb, objs, o);
+        ours_k = seconds_since(t0);
+      }
+      runs.push_back(nsga2_budget(s, budget * factor, 1000u + static_cast<unsigned>(k), ref));
+      if (factor == 1) paired.push_back(runs.back().seconds / ours_k);
+    }
+    row(fmt::format("NSGA-II, {}x our budget", factor), runs, paired);
   }
   std::vector<PeerRun> runs;
   for (int k = 0; k < seeds; ++k) runs.push_back(nsga2_time(s, ours_s, 2000u + static_cast<unsigned>(k), ref));
