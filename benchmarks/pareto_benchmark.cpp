@@ -316,13 +316,14 @@ DesignSpec synthetic_spec(int rotor_counts, int device_counts) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, only_1e6 = false;
+  bool quick = false, only_1e6 = false, only_shipped = false;
   int seeds = 3;
   long max_factor = 100;
   std::string source = HELIODRONE_SOURCE_DIR;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--only-1e6") == 0) only_1e6 = true;
+    if (std::strcmp(argv[i], "--only-shipped") == 0) only_shipped = true;
     if (std::strcmp(argv[i], "--max-factor") == 0 && i + 1 < argc) max_factor = std::max(1, std::atoi(argv[++i]));
     if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) seeds = std::max(1, std::atoi(argv[++i]));
     if (std::strcmp(argv[i], "--source-dir") == 0 && i + 1 < argc) source = argv[++i];
@@ -349,6 +350,7 @@ int main(int argc, char** argv) {
     }
     if (!only_1e6) run_instance("shipped catalogue, thesis-40min, rotors 4/6/8, from 10 min", *pb, seeds, max_factor);
   }
+  if (only_shipped) return 0;
   struct Size {
     const char* name;
     int motors, escs, rotors, devices;
