@@ -236,7 +236,9 @@ class Engine {
     if (auto st = pb_.set_parameters(prm); !st) throw HeliodroneError(st.error());
     bnb::SolverOptions so;
     so.nlp = opt_.nlp;
-    so.tie_enumerate_below = 256;  // so that Summary::tied_leaves can spare settle() its solve
+    // So that Summary::tied_leaves can spare settle() its solve (used under the closed form only:
+    // elsewhere the extra leaves would be certified NLP solves for nothing).
+    so.tie_enumerate_below = pb_.closed_form() ? 256 : 0;
     so.time_limit_s = std::max(1.0, opt_.time_limit_s - elapsed());
     so.active_tolerance = opt_.active_tolerance;
     for (const auto& l : incumbents) so.incumbents.push_back(bnb::DesignPoint{l, 0, 0, 0});
