@@ -189,8 +189,7 @@ class Search {
     return std::max(have_inc_ ? inc_score_ - near_band() : kNoScore, cutoff_score_);
   }
   bool near(double score) const { return have_inc_ && score >= inc_score_ - near_band(); }
-  std::vector<std::pair<double, Leaf>> near_leaves_;
-  std::vector<std::pair<double, Leaf>> near_boxes_;  // single-leaf boxes
+  std::vector<std::pair<double, Leaf>> near_leaves_;  // solved, or a single-leaf box's bound
   double crowded_bound_ = kNoScore;  // the best bound of a larger box pruned near the incumbent
   // A box pruned at `bound`: node.sets with domain d (if >= 0) narrowed to `items`.
   void note_pruned(double bound, const Sets& sets, int d = -1, const std::vector<int>* items = nullptr) {
@@ -203,7 +202,7 @@ class Search {
       leaf.index[static_cast<std::size_t>(k)] = set.empty() ? -1 : set.front();
     }
     if (leaves == 1) {
-      near_boxes_.emplace_back(bound, leaf);
+      near_leaves_.emplace_back(bound, leaf);
     } else if (leaves <= static_cast<double>(opt_.tie_enumerate_below)) {
       Sets box = sets;
       if (d >= 0) box[static_cast<std::size_t>(d)] = *items;
@@ -750,12 +749,10 @@ void Search::finish() {
     if (opt_.top == 1 && !near(crowded_bound_) && !(open_bound != kNoScore && near(open_bound))) {
       const Leaf& inc = best_.front().point.leaf;
       sum_.ties_known = true;
-      for (const auto* list : {&near_leaves_, &near_boxes_}) {
-        for (const auto& [score, leaf] : *list) {
-          if (leaf == inc || !near(score)) continue;
-          if (std::find(sum_.tied_leaves.begin(), sum_.tied_leaves.end(), leaf) == sum_.tied_leaves.end()) {
-            sum_.tied_leaves.push_back(leaf);
-          }
+      for (const auto& [score, leaf] : near_leaves_) {
+        if (leaf == inc || !near(score)) continue;
+        if (std::find(sum_.tied_leaves.begin(), sum_.tied_leaves.end(), leaf) == sum_.tied_leaves.end()) {
+          sum_.tied_leaves.push_back(leaf);
         }
       }
     }

@@ -286,19 +286,25 @@ class Engine {
     return res;
   }
 
-  // The slack test (see the header): a design as good in the optimised objective and better in a
-  // constrained one replaces the point.
+  // The slack test's problem for held objective j (see the header): the epsilons with j tightened
+  // just past the point's own value, and the cut on the optimised objective (as good as the point).
+  Vec settle_eps(const Pt& pt, const Vec& eps, std::size_t j) const {
+    const double scale = scale_[j] > 0 ? scale_[j] : std::max(std::abs(pt.y[j]), 1e-6);
+    Vec e = eps;
+    e[j] = std::min(eps[j], pt.y[j] - 1e-7 * scale);
+    return e;
+  }
+  static double settle_cut(const Pt& pt) { return pt.y[0] + 1e-12 * std::max(std::abs(pt.y[0]), 1.0); }
+
+  // The slack test: a design as good in the optimised objective and better in a constrained one
+  // replaces the point.
   int settle(int idx, const Vec& eps, const SolveResult* found = nullptr) {
     if (found && found->ties_known && !could_settle(idx, eps, found->tied_leaves)) return idx;
     for (int round = 0; round < 4; ++round) {
       bool replaced = false;
       for (std::size_t j = 1; j < m_ && !replaced; ++j) {
         const Pt& pt = pool_[static_cast<std::size_t>(idx)];
-        const double scale = scale_[j] > 0 ? scale_[j] : std::max(std::abs(pt.y[j]), 1e-6);
-        Vec e = eps;
-        e[j] = std::min(eps[j], pt.y[j] - 1e-7 * scale);
-        const double cut = pt.y[0] + 1e-12 * std::max(std::abs(pt.y[0]), 1.0);
-        const auto r = solve(0, e, {pt.point.leaf}, cut);
+        const auto r = solve(0, settle_eps(pt, eps, j), {pt.point.leaf}, settle_cut(pt));
         if (r.outcome == Outcome::kFound && r.index != idx) {
           idx = r.index;
           replaced = true;
@@ -314,15 +320,12 @@ class Engine {
   // solve runs only when one of them meets the cut).
   bool could_settle(int idx, const Vec& eps, const std::vector<bnb::Leaf>& tied) {
     const Pt& pt = pool_[static_cast<std::size_t>(idx)];
-    const double cut = pt.y[0] + 1e-12 * std::max(std::abs(pt.y[0]), 1.0);
     std::vector<bnb::Leaf> candidates = tied;
     candidates.push_back(pt.point.leaf);
     for (std::size_t j = 1; j < m_; ++j) {
-      const double scale = scale_[j] > 0 ? scale_[j] : std::max(std::abs(pt.y[j]), 1e-6);
-      Vec e = eps;
-      e[j] = std::min(eps[j], pt.y[j] - 1e-7 * scale);
+      const Vec e = settle_eps(pt, eps, j);
       for (const auto& leaf : candidates) {
-        if (leaf_value(leaf, e).y0 <= cut) return true;
+        if (leaf_value(leaf, e).y0 <= settle_cut(pt)) return true;
       }
     }
     return false;
