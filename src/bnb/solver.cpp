@@ -191,6 +191,19 @@ class Search {
   bool near(double score) const { return have_inc_ && score >= inc_score_ - near_band(); }
   std::vector<std::pair<double, Leaf>> near_leaves_;  // solved, or a single-leaf box's bound
   double crowded_bound_ = kNoScore;  // the best bound of a larger box pruned near the incumbent
+  // A leaf solved at `score`: kept when it could come near the final incumbent (which is above
+  // the current one, or above the cutoff while there is none). Past kMaxNear kept, the ties are
+  // given up as unknown (a search with a cutoff and no incumbent can solve millions of leaves).
+  static constexpr std::size_t kMaxNear = 4096;
+  void note_leaf(double score, const Leaf& leaf) {
+    const double ref = have_inc_ ? inc_score_ : cutoff_score_;
+    if (ref != kNoScore && score < ref - 1e-9 * std::max(std::abs(ref), 1.0)) return;
+    if (near_leaves_.size() >= kMaxNear) {
+      crowded_bound_ = kUnlimited;
+      return;
+    }
+    near_leaves_.emplace_back(score, leaf);
+  }
   // A box pruned at `bound`: node.sets with domain d (if >= 0) narrowed to `items`.
   void note_pruned(double bound, const Sets& sets, int d = -1, const std::vector<int>* items = nullptr) {
     if (!near(bound) || bound <= crowded_bound_) return;
@@ -202,7 +215,7 @@ class Search {
       leaf.index[static_cast<std::size_t>(k)] = set.empty() ? -1 : set.front();
     }
     if (leaves == 1) {
-      near_leaves_.emplace_back(bound, leaf);
+      note_leaf(bound, leaf);
     } else if (leaves <= static_cast<double>(opt_.tie_enumerate_below)) {
       Sets box = sets;
       if (d >= 0) box[static_cast<std::size_t>(d)] = *items;
@@ -238,7 +251,7 @@ void Search::consider_leaf(const Leaf& leaf) {
   ++sum_.leaf_solves;
   if (!r.feasible) return;
   const double score = to_score(setup.objective, r.objective);
-  if (near(score) || !have_inc_) near_leaves_.emplace_back(score, leaf);
+  note_leaf(score, leaf);
   if (cutoff_score_ != kNoScore && !(score > cutoff_score_)) return;
   Entry e{score, DesignPoint{leaf, r.capacity_mAh, r.extra_payload_kg, r.objective}};
   if (full() && !before(e, best_.back())) return;
