@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <set>
 
 #include <fmt/format.h>
@@ -37,11 +38,34 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
     throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
   }
 
+  // Every feasible point is scored, but only the ones no other beats are kept in full: a point
+  // holds its two flight-path runs, and a plant with hundreds of drones evaluates millions of them.
+  // Exact dominance is transitive, so pruning between the searches keeps the final front's members.
   std::vector<PointEvaluation> seen;
+  std::vector<Vec> ys;
+  long feasible = 0;
+  Vec lo(m, std::numeric_limits<double>::infinity()), hi(m, -std::numeric_limits<double>::infinity());
   JointObserver observer;
   observer.evaluate_all = true;
   observer.on_point = [&](const PointEvaluation& p) {
-    if (p.feasible && p.drone) seen.push_back(p);
+    if (!p.feasible || !p.drone) return;
+    ++feasible;
+    Vec y;
+    for (std::size_t j = 0; j < m; ++j) {
+      y.push_back(to_min_form(objectives[j], coupled_value(objectives[j], p)));
+      lo[j] = std::min(lo[j], y[j]);
+      hi[j] = std::max(hi[j], y[j]);
+    }
+    seen.push_back(p);
+    ys.push_back(std::move(y));
+  };
+  const auto prune = [&] {
+    const auto keep = nondominated(ys, Vec(m, 0.0));
+    std::vector<PointEvaluation> s;
+    std::vector<Vec> y;
+    for (auto k : keep) s.push_back(std::move(seen[k])), y.push_back(std::move(ys[k]));
+    seen = std::move(s);
+    ys = std::move(y);
   };
   JointResult joint;
   for (int n = 1; n <= spec_in.max_drones; ++n) {
@@ -58,9 +82,10 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
     joint.path_runs += r.path_runs;
     joint.drone_solves += r.drone_solves;
     if (n == spec_in.max_drones) joint.notes = r.notes;
+    prune();
   }
   out.evaluated = joint.evaluated;
-  out.feasible = static_cast<long>(seen.size());
+  out.feasible = feasible;
   out.path_runs = joint.path_runs;
   out.drone_solves = joint.drone_solves;
   for (const auto& n : joint.notes) out.notes.push_back(n);
@@ -72,18 +97,8 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
     return out;
   }
 
-  std::vector<Vec> ys;
-  for (const auto& p : seen) {
-    Vec y;
-    for (auto o : objectives) y.push_back(to_min_form(o, coupled_value(o, p)));
-    ys.push_back(y);
-  }
   Vec tol(m);
-  for (std::size_t j = 0; j < m; ++j) {
-    double lo = ys[0][j], hi = ys[0][j];
-    for (const auto& y : ys) lo = std::min(lo, y[j]), hi = std::max(hi, y[j]);
-    tol[j] = 1e-9 * std::max(hi - lo, 1e-9);
-  }
+  for (std::size_t j = 0; j < m; ++j) tol[j] = 1e-9 * std::max(hi[j] - lo[j], 1e-9);
   auto keep = nondominated(ys, tol);
   std::sort(keep.begin(), keep.end(), [&](std::size_t a, std::size_t b) {
     for (std::size_t j = 0; j < m; ++j) {
@@ -151,7 +166,7 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
   out.notes.push_back(fmt::format("every point of the joint search's grid was evaluated with 1 to {} drones ({} points, "
                                   "{} feasible); the front is exact over that grid (water between its steps is not "
                                   "searched)",
-                                  spec_in.max_drones, joint.evaluated, seen.size()));
+                                  spec_in.max_drones, joint.evaluated, feasible));
   out.status = FrontStatus::kFront;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
