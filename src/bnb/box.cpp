@@ -1,6 +1,7 @@
 #include "bnb/box.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace heliodrone::bnb {
 
@@ -11,8 +12,10 @@ void PairSummary::add(const PairItem& it) {
   motor_current_max_a = std::max(motor_current_max_a, it.motor_max_current_a);
   price_min_usd = std::min(price_min_usd, it.price_usd);
   cells_mask |= it.cells_mask;
-  for (int i = 0; i < kMaxCellCounts; ++i) {
-    if (it.cells_mask & (1u << i)) thrust_max_n[i] = std::max(thrust_max_n[i], it.max_thrust_n[i]);
+  // Over the pair's cell counts only (usually one of the sixteen).
+  for (unsigned bits = it.cells_mask; bits != 0; bits &= bits - 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(bits));
+    thrust_max_n[i] = std::max(thrust_max_n[i], it.max_thrust_n[i]);
   }
 }
 

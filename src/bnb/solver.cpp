@@ -87,6 +87,17 @@ struct NodeOrder {
   }
 };
 
+// std::priority_queue whose best node is moved out, not copied (same order as top() and pop()).
+class NodeQueue : public std::priority_queue<Node, std::vector<Node>, NodeOrder> {
+ public:
+  Node take() {
+    std::pop_heap(c.begin(), c.end(), comp);
+    Node n = std::move(c.back());
+    c.pop_back();
+    return n;
+  }
+};
+
 double leaves_in(const Sets& sets) {
   double n = 1;
   for (const auto& s : sets) n *= static_cast<double>(s.size());
@@ -160,7 +171,9 @@ class Search {
   void process(Node node);
   std::optional<double> relaxation_nlp(const Box& box, const Node& node, const RelaxedSolution& exact_cont,
                                        std::vector<double>& x_out);
-  void branch(Node& node, double bound, const std::vector<double>& x, const std::array<std::vector<double>, kNumDomains>& probes);
+  // base: the summaries of node.sets after propagation.
+  void branch(Node& node, const BoxSummaries& base, double bound, const std::vector<double>& x,
+              const std::array<std::vector<double>, kNumDomains>& probes);
   void report_progress(bool force);
   void verify_leaf_with_nlp(const DesignProperties<double>& props, const SolveSetup& setup, double exact_objective);
 
@@ -226,7 +239,11 @@ class Search {
   }
   bool stopped_ = false;
   std::string stop_reason_;
-  std::priority_queue<Node, std::vector<Node>, NodeOrder> open_;
+  NodeQueue open_;
+  std::array<std::vector<double>, kNumDomains> probe_scratch_;  // process()'s item scores
+  std::vector<std::vector<double>> key_scratch_;  // branch()'s buffers
+  std::vector<std::size_t> order_scratch_;
+  std::vector<char> in_low_scratch_;
   std::optional<Node> dive_;
   long next_id_ = 0;
 };
@@ -415,13 +432,15 @@ std::optional<double> Search::relaxation_nlp(const Box& box, const Node& node, c
 
 void Search::process(Node node) {
   ++sum_.nodes;
-  std::array<std::vector<double>, kNumDomains> probes;
+  auto& probes = probe_scratch_;  // process() does not nest: one set of buffers serves every node
   // Propagation: probe each item with the rest of the node at its optimistic corner; drop items
   // that cannot be feasible or cannot beat the incumbent.
   const auto t0 = Clock::now();
+  BoxSummaries base;
+  bool base_current = false;  // base summarises node.sets as they are now
   for (int round = 0; round < std::max(1, opt_.propagation_rounds); ++round) {
     bool changed = false;
-    const BoxSummaries base = summarise(pb_, node.sets);
+    base = summarise(pb_, node.sets);
     for (int d = 0; d < kNumDomains; ++d) {
       auto& set = node.sets[static_cast<std::size_t>(d)];
       auto& scores = probes[static_cast<std::size_t>(d)];
@@ -462,9 +481,13 @@ void Search::process(Node node) {
         return;
       }
     }
-    if (!changed) break;
+    if (!changed) {
+      base_current = true;
+      break;
+    }
   }
-  const Box box = combine(pb_, summarise(pb_, node.sets));
+  if (!base_current) base = summarise(pb_, node.sets);
+  const Box box = combine(pb_, base);
   sum_.seconds_propagation += seconds_since(t0);
   if (!box.compatible) {
     ++sum_.infeasible_nodes;
@@ -537,12 +560,11 @@ void Search::process(Node node) {
     ++sum_.pruned_nodes;
     return;
   }
-  branch(node, bound, x, probes);
+  branch(node, base, bound, x, probes);
 }
 
-void Search::branch(Node& node, double bound, const std::vector<double>& x,
+void Search::branch(Node& node, const BoxSummaries& base, double bound, const std::vector<double>& x,
                     const std::array<std::vector<double>, kNumDomains>& probes) {
-  const BoxSummaries base = summarise(pb_, node.sets);
   struct Choice {
     int domain = -1;
     std::vector<int> low, high;
@@ -580,13 +602,20 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
   for (int d = 0; d < kNumDomains; ++d) {
     const auto& set = node.sets[static_cast<std::size_t>(d)];
     if (set.size() <= 1) continue;
-    // Candidate properties of this domain (value per position in the set).
-    std::vector<std::vector<double>> keys;
-    keys.push_back(probes[static_cast<std::size_t>(d)]);  // the item's own bound
+    // Candidate properties of this domain (value per position in the set), in buffers kept from
+    // node to node (allocation was a tenth of a front's time).
+    auto& keys = key_scratch_;
+    std::size_t nkeys = 0;
+    auto next_key = [&]() -> std::vector<double>& {
+      if (keys.size() <= nkeys) keys.emplace_back();
+      auto& k = keys[nkeys++];
+      k.clear();
+      return k;
+    };
+    next_key() = probes[static_cast<std::size_t>(d)];  // the item's own bound
     auto add_key = [&](auto f) {
-      std::vector<double> k;
+      auto& k = next_key();
       for (int i : set) k.push_back(f(i));
-      keys.push_back(std::move(k));
     };
     const auto cells_of = [&](unsigned mask) { return static_cast<double>(mask); };
     switch (d) {
@@ -615,9 +644,12 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
       }
       default: add_key([&](int i) { return static_cast<double>(i); }); break;  // sorted counts: bisect
     }
-    std::vector<std::size_t> order(set.size());
-    std::vector<char> in_low(set.size());
-    for (const auto& key : keys) {
+    auto& order = order_scratch_;
+    auto& in_low = in_low_scratch_;
+    order.resize(set.size());
+    in_low.resize(set.size());
+    for (std::size_t q = 0; q < nkeys; ++q) {
+      const auto& key = keys[q];
       const auto [kmin, kmax] = std::minmax_element(key.begin(), key.end());
       if (*kmin == *kmax) continue;
       // The lower half by the key, ties by position (what a stable sort would put there), found
@@ -670,7 +702,11 @@ void Search::branch(Node& node, double bound, const std::vector<double>& x,
       continue;
     }
     Node child;
-    child.sets = node.sets;
+    if (side == 1) {
+      child.sets = std::move(node.sets);  // the last use of the parent's sets
+    } else {
+      child.sets = node.sets;
+    }
     child.sets[static_cast<std::size_t>(best.domain)] = side == 0 ? best.low : best.high;
     child.bound = child_bound;
     child.depth = node.depth + 1;
@@ -716,8 +752,7 @@ void Search::run_branch_and_bound() {
       node = std::move(*dive_);
       dive_.reset();
     } else if (!open_.empty()) {
-      node = open_.top();
-      open_.pop();
+      node = open_.take();
     } else {
       break;
     }
@@ -885,7 +920,7 @@ Summary solve(const Problem& problem, const SolverOptions& options) {
     }
   }
   if (sum.status == SolveStatus::kInfeasible) sum.infeasible_constraints = explain_infeasible(problem);
-  const auto found = search.designs();
+  const auto found = options.describe_designs ? search.designs() : std::vector<DesignPoint>{};
   for (const auto& d : found) {
     Alternative a;
     a.design = describe_design(problem, d, options.active_tolerance);

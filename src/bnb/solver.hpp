@@ -94,6 +94,9 @@ struct SolverOptions {
   std::vector<DesignPoint> incumbents;
   // Relative tolerance within which a constraint of a returned design is reported active.
   double active_tolerance = 1e-3;
+  // false: Summary::design and alternatives are left empty (best is set); for callers that
+  // describe only the designs they keep (a Pareto front re-solves the same point many times).
+  bool describe_designs = true;
   // Re-solve each improving leaf with the NLP backend too and count disagreements (tests).
   bool verify_leaves_with_nlp = false;
   // Leaves under the data, motor and lipo models (no closed form) are solved by the certified

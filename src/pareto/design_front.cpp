@@ -241,6 +241,7 @@ class Engine {
     so.tie_enumerate_below = pb_.closed_form() ? 256 : 0;
     so.time_limit_s = std::max(1.0, opt_.time_limit_s - elapsed());
     so.active_tolerance = opt_.active_tolerance;
+    so.describe_designs = false;  // described below, once per new point
     for (const auto& l : incumbents) so.incumbents.push_back(bnb::DesignPoint{l, 0, 0, 0});
     const auto& pd = pareto_objective_def(obj_[p]);
     if (cutoff_y && std::isfinite(*cutoff_y)) so.cutoff = from_min_form(obj_[p], *cutoff_y) / pd.factor;
@@ -249,7 +250,7 @@ class Engine {
     stats_.nodes += sum.nodes;
     stats_.leaf_solves += sum.leaf_solves;
     stats_.node_solves += sum.node_solves;
-    if (sum.best && sum.design) {
+    if (sum.best) {
       res.outcome = Outcome::kFound;
       if (pb_.closed_form() && one_design_per_value(prm.objective) && sum.status == bnb::SolveStatus::kOptimal &&
           sum.ties_known) {
@@ -264,7 +265,7 @@ class Engine {
       }
       Pt pt;
       pt.point = *sum.best;
-      pt.record = *sum.design;
+      pt.record = bnb::describe_design(pb_, pt.point, opt_.active_tolerance);
       pt.status = sum.status;
       pt.gap = sum.gap;
       const auto v = objective_values(pb_, pt.point, obj_);
