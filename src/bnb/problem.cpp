@@ -498,8 +498,8 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
   });
 }
 
-std::string Problem::objective_check() const {
-  if (params_.objective != DesignObjective::kMaxThrustMargin) return "";
+std::string Problem::objective_check(DesignObjective objective) const {
+  if (objective != DesignObjective::kMaxThrustMargin) return "";
   std::vector<std::string> unknown;
   for (const auto& it : pairs_) {
     for (std::size_t i = 0; i < cell_counts_.size(); ++i) {
@@ -556,6 +556,32 @@ Status Problem::set_parameters(const DesignParameters& parameters) {
     (void)set_parameters(before);  // back to the parameters it had (they passed this check)
     return Error{ErrorCode::kInvalidInput, why, {}};
   }
+  return {};
+}
+
+Status Problem::set_objective_and_limits(DesignObjective objective, const ConstraintLimits& limits) {
+  const bool thesis = params_.flight.propulsion == PropulsionKind::kMomentum;
+  const bool cells_same = limits.on(Constraint::kCellVoltage) == params_.limits.on(Constraint::kCellVoltage);
+  // refresh_models' hover-thrust range (other models than the thesis's) reads the 2:1 factor and
+  // the max-payload objective's extra payload.
+  const bool models_same =
+      thesis || (limits.thrust_factor_2to1() == params_.limits.thrust_factor_2to1() &&
+                 (objective == DesignObjective::kMaxPayload) == (params_.objective == DesignObjective::kMaxPayload));
+  if (!cells_same || !models_same) {
+    DesignParameters p = params_;
+    p.objective = objective;
+    p.limits = limits;
+    return set_parameters(p);
+  }
+  if (auto why = validate_limits(limits, params_.flight); !why.empty()) return Error{ErrorCode::kInvalidInput, why, {}};
+  // The items' masks are as they were, so the check can run before anything changes.
+  if (auto why = objective_check(objective); !why.empty()) return Error{ErrorCode::kInvalidInput, why, {}};
+  // What refresh() derives from the two alone.
+  params_.objective = objective;
+  params_.limits = limits;
+  setup_.objective = objective;
+  setup_.limits = limits;
+  setup_.extra_payload_max_kg = objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0;
   return {};
 }
 

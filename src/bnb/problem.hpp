@@ -131,6 +131,10 @@ class Problem {
   // Re-solving with other numbers: no catalogue access, O(items). Refused (with the reason) when
   // a value is out of range or the own battery lines are not the built ones.
   Status set_parameters(const DesignParameters& parameters);
+  // set_parameters with only the objective and the constraint limits changed (a front's or a
+  // ranging's re-solves): the same result, without rebuilding the items' models unless a limit
+  // reaches them (the cell-voltage check's masks; the 2:1 factor in the model bounds).
+  Status set_objective_and_limits(DesignObjective objective, const ConstraintLimits& limits);
   // One parameter by its formulation key path (model/parameters.hpp).
   Status set_parameter(std::string_view key_path, double value);
   const DesignParameters& parameters() const { return params_; }
@@ -211,7 +215,8 @@ class Problem {
   void refresh();  // every derived value from params_
   // "" when the objective is defined for every item, else why not (max-thrust-margin needs every
   // motor+propeller's full-throttle thrust: an unstated one would be an infinite margin).
-  std::string objective_check() const;
+  std::string objective_check() const { return objective_check(params_.objective); }
+  std::string objective_check(DesignObjective objective) const;
   void refresh_models();  // the pairs' propulsion models, thrusts and relaxation areas
   static void build_models(Problem& p, const Catalog& catalog, const DesignParameters& params);
 

@@ -151,30 +151,31 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
       prune_below_score > -kUnlimited && !(r.lim.payload_lower_kg > 0)) {
     // A bound without the roots: m^1.5 <= gamma15 C with m = a0 + b C holds from the smallest
     // feasible capacity C1 on, the first zero of the convex h(C) = (a0 + b C)^1.5 / gamma15 - C.
-    // Newton's steps on a convex function from the left of that zero (where h > 0 and falls)
-    // stay left of it, so every iterate bounds C1 from below (from the smallest pack up). The
-    // mass and the cost are at least their values there; when that cannot reach the caller's
-    // threshold the node is pruned on it.
+    // The objective rises with C, so the node is pruned when it passes the caller's threshold
+    // before C1: at the smallest pack already, or at the capacity C_t where it meets the
+    // threshold if C_t < C1, which holds exactly when h > 0 and falls at C_t (h is convex). One
+    // Newton step from there stays left of C1 and passes the threshold strictly: the bound.
     const bool mass = setup.objective == DesignObjective::kMinMass;
-    auto objective_at = [&](double cap) {
-      return mass ? r.a0 + r.b * cap : p.cost_fixed_usd + p.battery_usd_per_mAh * cap;
+    const double base = mass ? r.a0 : p.cost_fixed_usd, rate = mass ? r.b : p.battery_usd_per_mAh;
+    auto bound_at = [&](double cap) {
+      out.feasible = true;
+      out.bound_only = true;
+      out.capacity_mAh = cap;
+      out.objective = base + rate * cap;
+      return out;
     };
-    double cap = capacity.min_mAh;
-    const bool iterate = std::isfinite(r.lim.gamma15) && r.lim.gamma15 > 0;
-    const double inv_gamma15 = iterate ? 1.0 / r.lim.gamma15 : 0.0;
-    for (int k = 0;; ++k) {
-      if (-objective_at(cap) < prune_below_score) {
-        out.feasible = true;
-        out.bound_only = true;
-        out.capacity_mAh = cap;
-        out.objective = objective_at(cap);
-        return out;
+    if (-(base + rate * capacity.min_mAh) < prune_below_score) return bound_at(capacity.min_mAh);
+    if (std::isfinite(r.lim.gamma15) && r.lim.gamma15 > 0 && rate > 0) {
+      const double c_t = (-prune_below_score - base) / rate;
+      if (c_t > capacity.min_mAh) {
+        const double inv_gamma15 = 1.0 / r.lim.gamma15;
+        const double m = r.a0 + r.b * c_t, root_m = std::sqrt(m);
+        const double h = m * root_m * inv_gamma15 - c_t, slope = 1.5 * r.b * root_m * inv_gamma15 - 1.0;
+        if (h > 0 && slope < 0) {
+          const double cap = c_t - h / slope;
+          if (-(base + rate * cap) < prune_below_score) return bound_at(cap);
+        }
       }
-      if (!iterate || k == 3) break;
-      const double m = r.a0 + r.b * cap, root_m = std::sqrt(m);
-      const double h = m * root_m * inv_gamma15 - cap, slope = 1.5 * r.b * root_m * inv_gamma15 - 1.0;
-      if (!(h > 0) || !(slope < 0)) break;  // feasible here already, or past the fall: no better bound
-      cap -= h / slope;
     }
   }
   finish_reduction(r.lim);

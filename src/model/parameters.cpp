@@ -149,6 +149,34 @@ double* line_value(DesignParameters& p, std::string_view path, const LineField**
 
 }  // namespace
 
+std::string validate_limits(const ConstraintLimits& limits, const FlightModel& flight) {
+  for (const auto& d : constraint_table()) {
+    const auto& s = limits.setting(d.id);
+    if (s.enabled && d.has_limit && !d.limit_range.contains(s.limit)) {
+      return fmt::format("design.constraints.{} = {} is out of range, must be in {}", d.key, s.limit,
+                         d.limit_range.to_string());
+    }
+  }
+  // A constraint beyond hover switched on by a parameter (a --set, a batch case) on a problem
+  // whose formulation gave none of its [design.flight] settings would run on zeros: refused.
+  const auto& b = flight.beyond;
+  for (Constraint c : {Constraint::kTakeoffMotorCurrent, Constraint::kTakeoffEscCurrent,
+                       Constraint::kTakeoffBatteryCurrent}) {
+    if (limits.on(c) && !(b.climb_rate_m_s > 0)) {
+      return fmt::format("design.constraints.{} needs [design.flight] climb_rate_m_s in the formulation",
+                         constraint_def(c).key);
+    }
+  }
+  for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime}) {
+    if (limits.on(c) && !(b.frontal_area_m2 > 0 && b.drag_coefficient > 0)) {
+      return fmt::format("design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
+                         "formulation",
+                         constraint_def(c).key);
+    }
+  }
+  return "";
+}
+
 std::string validate(const DesignParameters& p) {
   auto& mp = const_cast<DesignParameters&>(p);
   for (const auto& s : kScalars) {
@@ -166,30 +194,7 @@ std::string validate(const DesignParameters& p) {
   if (p.max_discharge_c && !(*p.max_discharge_c > 0 && std::isfinite(*p.max_discharge_c))) {
     return fmt::format("{} = {} must be a positive number", kMaxDischarge, *p.max_discharge_c);
   }
-  for (const auto& d : constraint_table()) {
-    const auto& s = p.limits.setting(d.id);
-    if (s.enabled && d.has_limit && !d.limit_range.contains(s.limit)) {
-      return fmt::format("design.constraints.{} = {} is out of range, must be in {}", d.key, s.limit,
-                         d.limit_range.to_string());
-    }
-  }
-  // A constraint beyond hover switched on by a parameter (a --set, a batch case) on a problem
-  // whose formulation gave none of its [design.flight] settings would run on zeros: refused.
-  const auto& b = p.flight.beyond;
-  for (Constraint c : {Constraint::kTakeoffMotorCurrent, Constraint::kTakeoffEscCurrent,
-                       Constraint::kTakeoffBatteryCurrent}) {
-    if (p.limits.on(c) && !(b.climb_rate_m_s > 0)) {
-      return fmt::format("design.constraints.{} needs [design.flight] climb_rate_m_s in the formulation",
-                         constraint_def(c).key);
-    }
-  }
-  for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime}) {
-    if (p.limits.on(c) && !(b.frontal_area_m2 > 0 && b.drag_coefficient > 0)) {
-      return fmt::format("design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
-                         "formulation",
-                         constraint_def(c).key);
-    }
-  }
+  if (auto why = validate_limits(p.limits, p.flight); !why.empty()) return why;
   for (const auto& line : p.lines) {
     if (!(line.slope_g_per_mAh > 0) || !(line.intercept_g >= 0) || !(line.max_discharge_c > 0)) {
       return fmt::format("design.batteries.lines.{}: slope_g_per_mAh and max_discharge_c must be > 0 and intercept_g "

@@ -76,6 +76,9 @@ struct DesignParameters {
 
 // "" when every value is within its key's range and the bounds are consistent, else why not.
 std::string validate(const DesignParameters& p);
+// The constraint limits' part of validate (ranges; the constraints beyond hover need their
+// [design.flight] settings).
+std::string validate_limits(const ConstraintLimits& limits, const FlightModel& flight);
 
 struct ParameterDef {
   std::string path;  // formulation key path

@@ -233,7 +233,7 @@ class Engine {
       res.outcome = Outcome::kInfeasible;
       return res;
     }
-    if (auto st = pb_.set_parameters(prm); !st) throw HeliodroneError(st.error());
+    if (auto st = pb_.set_objective_and_limits(prm.objective, prm.limits); !st) throw HeliodroneError(st.error());
     bnb::SolverOptions so;
     so.nlp = opt_.nlp;
     // So that Summary::tied_leaves can spare settle() its solve (used under the closed form only:
@@ -352,7 +352,7 @@ class Engine {
   void prepare_leaf_solves() {
     DesignParameters prm;
     (void)params_for(0, Vec(m_, kInf), prm);
-    if (auto st = pb_.set_parameters(prm); !st) throw HeliodroneError(st.error());
+    if (auto st = pb_.set_objective_and_limits(prm.objective, prm.limits); !st) throw HeliodroneError(st.error());
   }
   LeafValue leaf_value(const bnb::Leaf& leaf, const Vec& eps) {
     LeafValue out;
@@ -594,13 +594,23 @@ void Engine::switches_2d(DesignFront&) {
     for (std::size_t i = 0; i + 1 < front.size() && !changed; ++i) {
       const int li = front[i], ri = front[i + 1];
       if (done.count({li, ri})) continue;
-      const Pt l = pool_[static_cast<std::size_t>(li)];
-      const Pt r = pool_[static_cast<std::size_t>(ri)];
-      if (l.point.leaf == r.point.leaf) continue;
+      // What the bisection needs of the two points, copied: the solves below can grow the pool
+      // (a whole Pt would copy its design record too).
+      struct Side {
+        bnb::Leaf leaf;
+        Vec y;
+        double e_max;
+      };
+      const auto side = [&](int i) {
+        const Pt& p = pool_[static_cast<std::size_t>(i)];
+        return Side{p.point.leaf, p.y, p.e_max};
+      };
+      const Side l = side(li), r = side(ri);
+      if (l.leaf == r.leaf) continue;
       SwitchPoint sw;
       sw.objective = obj_[1];
-      sw.from = pb_.describe(l.point.leaf);
-      sw.to = pb_.describe(r.point.leaf);
+      sw.from = pb_.describe(l.leaf);
+      sw.to = pb_.describe(r.leaf);
       double lo = std::max(l.e_max, l.y[1]), hi = r.y[1];
       if (!continuous_) {
         // Stepped capacities: the left point is optimal up to lo, the right one from hi on.
@@ -621,7 +631,7 @@ void Engine::switches_2d(DesignFront&) {
       Vec e(m_, kInf);
       auto cond = [&](double x) {
         e[1] = x;
-        const auto a = leaf_value(l.point.leaf, e), b = leaf_value(r.point.leaf, e);
+        const auto a = leaf_value(l.leaf, e), b = leaf_value(r.leaf, e);
         return a.y0 <= b.y0 + 1e-12 * std::max(std::abs(b.y0), 1.0);
       };
       const double stop = opt_.switch_tolerance * scale_[1];
@@ -632,7 +642,7 @@ void Engine::switches_2d(DesignFront&) {
         sw.value = from_min_form(obj_[1], 0.5 * (lo + hi));
         sw.tolerance = 0.5 * std::max(hi - lo, 0.0);
         e[1] = hi;
-        const auto va = leaf_value(l.point.leaf, e), vb = leaf_value(r.point.leaf, e);
+        const auto va = leaf_value(l.leaf, e), vb = leaf_value(r.leaf, e);
         sw.jump = !(std::isfinite(va.y0) && std::isfinite(vb.y0)) || std::abs(va.y0 - vb.y0) > 1e-6 * scale_[0];
         for (std::size_t j = 0; j < m_; ++j) sw.before.push_back(from_min_form(obj_[j], l.y[j]));
         for (std::size_t j = 0; j < m_; ++j) sw.after.push_back(from_min_form(obj_[j], r.y[j]));
@@ -653,8 +663,8 @@ void Engine::switches_2d(DesignFront&) {
       el[1] = lo;
       er[1] = std::max(hi, lo);
       const std::size_t members_before = members().size();
-      const auto rl = front_solve(el, {l.point.leaf, r.point.leaf}, std::nullopt);
-      const auto rr = front_solve(er, {l.point.leaf, r.point.leaf}, std::nullopt);
+      const auto rl = front_solve(el, {l.leaf, r.leaf}, std::nullopt);
+      const auto rr = front_solve(er, {l.leaf, r.leaf}, std::nullopt);
       const bool added = members().size() > members_before;
       if (rl.outcome != Outcome::kFound || rr.outcome != Outcome::kFound) {
         done.insert({li, ri});
@@ -662,8 +672,8 @@ void Engine::switches_2d(DesignFront&) {
       }
       const Pt& pl = pool_[static_cast<std::size_t>(rl.index)];
       const Pt& pr = pool_[static_cast<std::size_t>(rr.index)];
-      const bool third_left = !(pl.point.leaf == l.point.leaf) && pl.y[0] < leaf_value(l.point.leaf, el).y0 - tol(0);
-      const bool third_right = !(pr.point.leaf == r.point.leaf) && pr.y[0] < leaf_value(r.point.leaf, er).y0 - tol(0);
+      const bool third_left = !(pl.point.leaf == l.leaf) && pl.y[0] < leaf_value(l.leaf, el).y0 - tol(0);
+      const bool third_right = !(pr.point.leaf == r.leaf) && pr.y[0] < leaf_value(r.leaf, er).y0 - tol(0);
       if (third_left || third_right) {
         if (added) {
           changed = true;  // the new point splits this boundary in two; start again
@@ -675,7 +685,7 @@ void Engine::switches_2d(DesignFront&) {
       sw.value = from_min_form(obj_[1], 0.5 * (lo + er[1]));
       sw.tolerance = 0.5 * (er[1] - lo);
       e[1] = 0.5 * (lo + er[1]);
-      const auto va = leaf_value(l.point.leaf, e), vb = leaf_value(r.point.leaf, e);
+      const auto va = leaf_value(l.leaf, e), vb = leaf_value(r.leaf, e);
       sw.jump = !(std::isfinite(va.y0) && std::isfinite(vb.y0)) || std::abs(va.y0 - vb.y0) > 1e-6 * scale_[0];
       for (std::size_t j = 0; j < m_; ++j) sw.before.push_back(from_min_form(obj_[j], pl.y[j]));
       for (std::size_t j = 0; j < m_; ++j) sw.after.push_back(from_min_form(obj_[j], pr.y[j]));
@@ -922,19 +932,17 @@ void Engine::finish(DesignFront& out) {
     for (std::size_t j = 0; j < m_; ++j) v[static_cast<std::size_t>(to_user_[j])] = from_min_form(obj_[j], y[j]);
     return v;
   };
-  std::sort(keep.begin(), keep.end(), [&](int a, int b) {
-    const auto va = user_values(pool_[static_cast<std::size_t>(a)].y), vb = user_values(pool_[static_cast<std::size_t>(b)].y);
-    for (std::size_t j = 0; j < m_; ++j) {
-      if (va[j] != vb[j]) return va[j] < vb[j];
-    }
-    return false;
-  });
+  // By the values in the user's order (each computed once, not per comparison).
+  std::vector<std::pair<std::vector<double>, int>> sorted;
+  for (int i : keep) sorted.emplace_back(user_values(pool_[static_cast<std::size_t>(i)].y), i);
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) keep[k] = sorted[k].second;
   std::map<int, int> position;
   std::set<bnb::Leaf> leaves;
-  for (int i : keep) {
+  for (auto& [values, i] : sorted) {
     const Pt& p = pool_[static_cast<std::size_t>(i)];
     FrontPoint fp;
-    fp.values = user_values(p.y);
+    fp.values = std::move(values);
     fp.design = p.record;
     fp.status = p.status;
     fp.gap = p.gap;

@@ -157,6 +157,75 @@ TEST(Resolve, TheFlightModelsSettingsReSolveAsAFreshBuildWould) {
   std::printf("[ flight-model settings ] %d re-solves equal to fresh builds, %d moved the optimum\n", compared, moved);
 }
 
+TEST(Resolve, TheObjectiveAndLimitsFastPathEqualsSetParameters) {
+  // Problem::set_objective_and_limits (the fronts' re-solves) against set_parameters with the same
+  // objective and limits: the same answers under every model, including the changes that reach
+  // the items (the cell-voltage check's masks, the 2:1 factor in the model bounds), and the same
+  // refusals with the problem left as it was.
+  std::mt19937_64 rng(77);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  const DesignObjective objectives[] = {DesignObjective::kMinMass, DesignObjective::kMinCost,
+                                        DesignObjective::kMaxFlightTime, DesignObjective::kMaxPayload,
+                                        DesignObjective::kMaxThrustMargin};
+  int compared = 0, refused = 0, toggled = 0;
+  for (const auto& m : testing::kModelChoices) {
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const auto inst = testing::with_models(testing::random_instance(seed, 6, 3), m);
+      if (inst.spec.objective == DesignObjective::kMaxScreeningScore) continue;
+      auto built = testing::build_problem(inst);
+      ASSERT_TRUE(built) << built.error().to_string();
+      Problem slow = *built, fast = *built;
+      for (int k = 0; k < 4; ++k) {
+        DesignParameters p = slow.parameters();
+        p.objective = objectives[static_cast<std::size_t>(rng() % 5)];
+        for (Constraint c : {Constraint::kThrustToWeight, Constraint::kBatteryCurrent, Constraint::kMotorCurrentHover,
+                             Constraint::kMinFlightTime}) {
+          auto& st = p.limits.setting(c);
+          if (st.enabled) st.limit = std::clamp(st.limit * u(0.85, 1.15), constraint_def(c).limit_range.lo + 1e-9,
+                                                 constraint_def(c).limit_range.hi);
+        }
+        if (rng() % 3 == 0) {
+          auto& cv = p.limits.setting(Constraint::kCellVoltage);
+          cv.enabled = !cv.enabled;
+          ++toggled;
+        }
+        const auto a = slow.set_parameters(p);
+        const auto b = fast.set_objective_and_limits(p.objective, p.limits);
+        ASSERT_EQ(static_cast<bool>(a), static_cast<bool>(b)) << inst.label << " case " << k;
+        if (!a) {
+          ++refused;
+          EXPECT_EQ(a.error().message, b.error().message);
+        }
+        ASSERT_EQ(slow.parameters().objective, fast.parameters().objective);
+        ASSERT_TRUE(slow.parameters().limits == fast.parameters().limits);
+        SolverOptions o;
+        o.nlp = "none";
+        const Summary x = solve(slow, o), y = solve(fast, o);
+        ASSERT_EQ(to_string(x.status), std::string(to_string(y.status))) << inst.label << " case " << k;
+        if (!x.best) continue;
+        EXPECT_EQ(x.best->leaf, y.best->leaf) << inst.label << " case " << k;
+        EXPECT_EQ(x.objective, y.objective) << inst.label << " case " << k;
+        EXPECT_EQ(x.best->capacity_mAh, y.best->capacity_mAh) << inst.label << " case " << k;
+        ++compared;
+      }
+      // A limit out of range is refused and changes nothing.
+      ConstraintLimits bad = fast.parameters().limits;
+      bad.setting(Constraint::kThrustToWeight) = {true, -1.0, {}};
+      const DesignObjective before = fast.parameters().objective;
+      const ConstraintLimits kept = fast.parameters().limits;
+      const auto r = fast.set_objective_and_limits(DesignObjective::kMinCost, bad);
+      ASSERT_FALSE(r);
+      EXPECT_NE(r.error().message.find("thrust"), std::string::npos) << r.error().message;
+      EXPECT_EQ(fast.parameters().objective, before);
+      EXPECT_TRUE(fast.parameters().limits == kept);
+    }
+  }
+  EXPECT_GE(compared, 120);
+  EXPECT_GE(toggled, 30);
+  std::printf("[ fast re-solves ] %d equal to set_parameters' (%d refused alike, %d cell-voltage toggles)\n", compared,
+              refused, toggled);
+}
+
 TEST(Resolve, WarmStartsAndCutoffsChangeTheWorkNotTheAnswer) {
   int compared = 0;
   for (std::uint64_t seed = 20; seed < 60; ++seed) {
