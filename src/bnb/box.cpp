@@ -65,8 +65,8 @@ Box combine(const Problem& problem, const BoxSummaries& s) {
   double thrust = 0, intercept = kUnlimited, slope = kUnlimited, c_max = 0, usd = kUnlimited;
   double cap_lo = kUnlimited, cap_hi = 0;
   int top_cell = 0;
-  for (int i = 0; i < kMaxCellCounts; ++i) {
-    if (!(mask & (1u << i))) continue;
+  for (unsigned bits = mask; bits != 0; bits &= bits - 1) {  // the shared cell counts only
+    const int i = std::countr_zero(bits);
     top_cell = i;
     thrust = std::max(thrust, s.pairs.thrust_max_n[i]);
     intercept = std::min(intercept, s.families.intercept_min_kg[i]);
