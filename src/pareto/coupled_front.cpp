@@ -145,6 +145,8 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
       s.to = out.points[end].values;
       s.capacity_from_mAh = out.points[start].point.drone->capacity_mAh;
       s.capacity_to_mAh = out.points[end].point.drone->capacity_mAh;
+      // Drawn through its points (from and to alone would cut the corners of the steps).
+      for (std::size_t k = start; k <= end; ++k) s.curve.push_back(out.points[k].values);
       out.segments.push_back(s);
       if (end + 1 < out.points.size()) {
         SwitchPoint sw;

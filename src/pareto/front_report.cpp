@@ -174,8 +174,10 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
     return o;
   };
   gp += "set title \"" + esc(p.title) + "\\n" + esc(p.subtitle) + "\" noenhanced\n";
-  gp += fmt::format("set xlabel {} noenhanced\nset ylabel {} noenhanced\n", quoted(axis_label(p.objectives[0])),
-                    quoted(axis_label(p.objectives[1])));
+  // An empty second line under the x label: the legend below the plot is placed for gnuplot's
+  // font metrics and covered half the label as SVG viewers render it.
+  gp += "set xlabel \"" + esc(axis_label(p.objectives[0])) + "\\n\" noenhanced\n";
+  gp += fmt::format("set ylabel {} noenhanced\n", quoted(axis_label(p.objectives[1])));
   if (three) gp += fmt::format("set cblabel {} noenhanced\nset palette rgbformulae 30,31,32\n", quoted(axis_label(p.objectives[2])));
   gp += "set grid lc rgb '#dddddd'\nset key outside below left box opaque spacing 1.1 maxcols 1 noenhanced font ',10'\n";
   gp += "set border 3\nset tics nomirror\n";
