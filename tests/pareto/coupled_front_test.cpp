@@ -60,6 +60,19 @@ TEST(CoupledFront, IsTheNonDominatedSetOfEveryEvaluatedPoint) {
     EXPECT_TRUE(std::any_of(ours.begin(), ours.end(), [&](const Vec& y) { return weakly_dominates(y, all[k], tol); }))
         << "evaluated point " << all[k][0] << " USD, " << all[k][1] << " h is not covered";
   }
+  // The stepped segments run through their points, in order (the plot draws their curves), and
+  // cover the front once.
+  std::size_t at = 0;
+  for (const auto& seg : front.segments) {
+    ASSERT_EQ(seg.curve.size(), static_cast<std::size_t>(seg.points)) << seg.combination;
+    for (const auto& v : seg.curve) {
+      ASSERT_LT(at, ours.size());
+      EXPECT_EQ(v, ours[at]) << seg.combination;
+      EXPECT_EQ(front.points[at].point.drone->label, seg.combination);
+      ++at;
+    }
+  }
+  EXPECT_EQ(at, ours.size());
   EXPECT_NEAR(front.hypervolume.value, hypervolume(ours, [&] {
                 Vec r;
                 for (std::size_t j = 0; j < objs.size(); ++j) r.push_back(front.hypervolume.reference[j]);
