@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
+#include "propulsion/flight_energy.hpp"
 
 namespace heliodrone {
 namespace {
@@ -88,8 +90,56 @@ VisitOrder CoupledEvaluator::order_for(int devices, double water_l, int stations
   return orders_.emplace(key, best).first->second;
 }
 
+CoupledEvaluator::LegFactors CoupledEvaluator::leg_factors(const DroneDesign* drone) const {
+  const EnergyModel& e = path_.energy;
+  LegFactors f{e.climb_factor_loaded, e.cruise_factor_loaded, e.climb_factor_empty, e.cruise_factor_empty};
+  if (e.charge != EnergyCharge::kLegs || !drone || !path_.legs) return f;
+  const auto& air = *path_.legs;
+  AirframeDrag drag;
+  drag.frontal_area_m2 = air.frontal_area_m2;
+  drag.drag_coefficient = air.drag_coefficient;
+  const double climb_rate = air.cruise_height_m > 0 ? air.cruise_height_m / path_.takeoff_s : 0.0;
+  const double loaded_kg = drone->auw_g / 1000.0, empty_kg = drone->mass_without_payload_g / 1000.0;
+  // The design states its hover power at its all-up mass; without a device it is taken by
+  // momentum theory's m^1.5 (the budget itself keeps the loaded power for empty legs, as
+  // EnergyModel::from_flight_time does: conservative).
+  const double empty_w = drone->hover_power_w * std::pow(empty_kg / loaded_kg, 1.5);
+  auto one = [&](double mass_kg, double hover_w) {
+    auto r = leg_power_factors(mass_kg, drone->rotors, units::inch_to_m(drone->diameter_in), air.air_density_kg_m3,
+                               hover_w, air.drive_efficiency, drag, path_.speed_m_s, climb_rate);
+    if (!r) {
+      throw HeliodroneError(Error{ErrorCode::kInfeasible,
+                                  fmt::format("{}: its legs at {:g} m/s: {}", drone->label, path_.speed_m_s,
+                                              r.error().message),
+                                  {}});
+    }
+    return *r;
+  };
+  const auto loaded = one(loaded_kg, drone->hover_power_w);
+  const auto empty = one(empty_kg, empty_w);
+  return {loaded.climb, loaded.cruise, empty.climb, empty.cruise};
+}
+
+std::string CoupledEvaluator::legs_note() const {
+  if (path_.energy.charge != EnergyCharge::kLegs || !path_.legs) return "";
+  const auto& a = *path_.legs;
+  return fmt::format("energy = \"legs\": each designed drone's take-offs, flights and landings are charged at its own "
+                     "climb and forward-flight power (its masses, rotors, propeller and hover power; [path.legs] "
+                     "airframe {:g} m^2 at C_D {:g}, {:g} m cruise height, air {:g} kg/m^3, drive efficiency {:g}); "
+                     "its hover power without a device by m^1.5; the battery is sized on airborne time (F = A / c "
+                     "+ margin) and the charging run checks it",
+                     a.frontal_area_m2, a.drag_coefficient, a.cruise_height_m, a.air_density_kg_m3, a.drive_efficiency);
+}
+
+CoupledEvaluator::LegKey CoupledEvaluator::leg_key(double flight_time_min, const DroneDesign* drone) const {
+  if (!(flight_time_min > 0) || path_.energy.charge != EnergyCharge::kLegs) return {0, 0, 0, 0};
+  const LegFactors f = leg_factors(drone);
+  auto k = [](double v) { return std::llround(v * 1e12); };
+  return {k(f.climb_loaded), k(f.cruise_loaded), k(f.climb_empty), k(f.cruise_empty)};
+}
+
 PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones, double flight_time_min,
-                                         int stations) {
+                                         int stations, const DroneDesign* drone) {
   PathParams p = path_;
   p.devices = devices;
   p.water_per_device_l = water_l;
@@ -97,12 +147,13 @@ PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones
   p.charging = flight_time_min > 0;
   if (p.charging) {
     p.energy = EnergyModel::from_flight_time(flight_time_min, path_.energy.charge_rate_c);
-    // [path] energy = "legs": the phases keep the [path.legs] drone's multiples of hover power.
+    // [path] energy = "legs": the phases at the drone's own multiples of hover power.
     p.energy.charge = path_.energy.charge;
-    p.energy.climb_factor_loaded = path_.energy.climb_factor_loaded;
-    p.energy.climb_factor_empty = path_.energy.climb_factor_empty;
-    p.energy.cruise_factor_loaded = path_.energy.cruise_factor_loaded;
-    p.energy.cruise_factor_empty = path_.energy.cruise_factor_empty;
+    const LegFactors f = leg_factors(drone);
+    p.energy.climb_factor_loaded = f.climb_loaded;
+    p.energy.climb_factor_empty = f.climb_empty;
+    p.energy.cruise_factor_loaded = f.cruise_loaded;
+    p.energy.cruise_factor_empty = f.cruise_empty;
   }
   p.stations = this->stations(stations);
   p.station_count = static_cast<int>(p.stations.size());
@@ -113,10 +164,12 @@ PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones
   return p;
 }
 
-PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones, double flight_time_min) {
+PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones, double flight_time_min,
+                                         const DroneDesign* drone) {
   const auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)));
   const auto it = remembered_.find(key);
-  return path_params(devices, water_l, drones, flight_time_min, it != remembered_.end() ? it->second : path_.station_count);
+  return path_params(devices, water_l, drones, flight_time_min, it != remembered_.end() ? it->second : path_.station_count,
+                     drone);
 }
 
 void CoupledEvaluator::remember(const PointEvaluation& p) {
@@ -139,21 +192,24 @@ SectorState& CoupledEvaluator::state_for(int devices, double water_l, double fli
 }
 
 const PathResult& CoupledEvaluator::path_run(int devices, double water_l, int drones, double flight_time_min,
-                                             int stations) {
-  auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)), stations, balance_);
+                                             int stations, const DroneDesign* drone) {
+  auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)), stations, balance_,
+                             leg_key(flight_time_min, drone));
   if (auto it = runs_.find(key); it != runs_.end()) return it->second;
   ++path_runs_;
-  const PathParams p = path_params(devices, water_l, drones, flight_time_min, stations);
+  const PathParams p = path_params(devices, water_l, drones, flight_time_min, stations, drone);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   auto r = simulate_path(field_, p, p.order, &st);
   if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
   return runs_.emplace(key, std::move(r)).first->second;
 }
 
-const FleetSizing& CoupledEvaluator::fleet(int devices, double water_l, double flight_time_min, int stations) {
-  auto key = std::make_tuple(devices, key_of(water_l), key_of(std::max(0.0, flight_time_min)), stations, balance_);
+const FleetSizing& CoupledEvaluator::fleet(int devices, double water_l, double flight_time_min, int stations,
+                                           const DroneDesign* drone) {
+  const LegKey legs = leg_key(flight_time_min, drone);
+  auto key = std::make_tuple(devices, key_of(water_l), key_of(std::max(0.0, flight_time_min)), stations, balance_, legs);
   if (auto it = fleets_.find(key); it != fleets_.end()) return it->second;
-  const PathParams p = path_params(devices, water_l, 1, flight_time_min, stations);
+  const PathParams p = path_params(devices, water_l, 1, flight_time_min, stations, drone);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   FleetSizing f = size_fleet(field_, p, spec_.max_drones, &st);
   if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
@@ -161,7 +217,7 @@ const FleetSizing& CoupledEvaluator::fleet(int devices, double water_l, double f
   // Every run of the search is the same as path_run's for its n: keep the one it settled on.
   if (f.drones_needed > 0) {
     runs_.emplace(std::make_tuple(devices, key_of(water_l), f.drones_needed, key_of(std::max(0.0, flight_time_min)),
-                                  stations, balance_),
+                                  stations, balance_, legs),
                   f.run);
   }
   return fleets_.emplace(key, std::move(f)).first->second;
@@ -249,7 +305,7 @@ PointEvaluation CoupledEvaluator::evaluate(int devices, int cycles, double water
   }
   pe.flight_time_min = pe.drone->flight_time_min;
   try {
-    pe.run = path_run(devices, water_l, drones, pe.design_flight_time_min, stations);
+    pe.run = path_run(devices, water_l, drones, pe.design_flight_time_min, stations, &*pe.drone);
   } catch (const HeliodroneError& e) {
     if (e.error().code != ErrorCode::kInfeasible) throw;
     return fail(PointFailure::kPath, e.error().message);
@@ -399,6 +455,7 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
   const CoupledSpec& spec = ev.spec();
   const PathParams& base = ev.base_path();
   LoopResult out;
+  if (const auto legs = ev.legs_note(); !legs.empty()) out.notes.push_back(legs);
   // The first pass's tank: [path] water_per_device_l, within [one fill, largest tank].
   double w = base.water_per_device_l;
   if (w < ev.one_fill_l() - 1e-12) {
@@ -568,7 +625,7 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
       case PointFailure::kDrones: {
         const FleetSizing* charged = nullptr;
         try {
-          charged = &ev.fleet(k, w, pe.design_flight_time_min, stations);
+          charged = &ev.fleet(k, w, pe.design_flight_time_min, stations, pe.drone ? &*pe.drone : nullptr);
         } catch (const HeliodroneError& e) {
           if (e.error().code != ErrorCode::kInfeasible) throw;
           if (!add_station(e.error().message, rec)) infeasible(e.error().message);

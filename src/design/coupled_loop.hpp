@@ -32,6 +32,7 @@
 // run: the flights to the charger are what the take-off margin is for, and the charging run
 // (step 4) checks that the cycles really fit.
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -87,22 +88,39 @@ class CoupledEvaluator {
   // single drone finishes soonest without a battery limit (cached).
   VisitOrder order_for(int devices, double water_l, int stations);
 
-  // Flight-path runs, cached (no timeline). `flight_time_min` <= 0: no battery limit.
-  const PathResult& path_run(int devices, double water_l, int drones, double flight_time_min, int stations);
+  // [path] energy = "legs": the phases' multiples of hover power for a designed drone, from its
+  // all-up and empty masses, rotors, propeller and hover power with the [path.legs] airframe and
+  // air (physics/forward_flight.hpp via leg_power_factors); without a drone, or under "hover",
+  // [path]'s own. Throws kInfeasible (naming the drone) when its forward flight has no solution.
+  struct LegFactors {
+    double climb_loaded = 1, cruise_loaded = 1, climb_empty = 1, cruise_empty = 1;
+  };
+  LegFactors leg_factors(const DroneDesign* drone) const;
+  // "" under "hover"; else what the legs are charged with (for the notes).
+  std::string legs_note() const;
+
+  // Flight-path runs, cached (no timeline). `flight_time_min` <= 0: no battery limit. Runs with
+  // charging under energy = "legs" are the drone's (its leg factors); nullptr: [path]'s factors.
+  const PathResult& path_run(int devices, double water_l, int drones, double flight_time_min, int stations,
+                             const DroneDesign* drone = nullptr);
   const PathResult& path_run(int devices, double water_l, int drones, double flight_time_min) {
     return path_run(devices, water_l, drones, flight_time_min, path_.station_count);
   }
   // The fewest drones (up to max_drones) whose longest sector meets the period, cached.
-  const FleetSizing& fleet(int devices, double water_l, double flight_time_min, int stations);
+  const FleetSizing& fleet(int devices, double water_l, double flight_time_min, int stations,
+                           const DroneDesign* drone = nullptr);
   // The parameters of such a run (for re-running it with a timeline): a concrete order and the
   // stations' positions.
-  PathParams path_params(int devices, double water_l, int drones, double flight_time_min, int stations);
+  PathParams path_params(int devices, double water_l, int drones, double flight_time_min, int stations,
+                         const DroneDesign* drone = nullptr);
   PathParams path_params(const PointEvaluation& p) {
-    return path_params(p.devices, p.water_l, p.drones, p.design_flight_time_min, p.stations);
+    return path_params(p.devices, p.water_l, p.drones, p.design_flight_time_min, p.stations,
+                       p.drone ? &*p.drone : nullptr);
   }
   // With the stations of the loop's design when (devices, water, drones, flight time) is its
   // point (remember()), else [path] stations. Drivers should prefer path_params(point).
-  PathParams path_params(int devices, double water_l, int drones, double flight_time_min);
+  PathParams path_params(int devices, double water_l, int drones, double flight_time_min,
+                         const DroneDesign* drone = nullptr);
   void remember(const PointEvaluation& p);
 
   // Airborne time and water per device per day of the busiest drone, by the day rule.
@@ -143,8 +161,11 @@ class CoupledEvaluator {
   DroneSizer& sizer_;
   double one_fill_l_ = 0;
   int balance_ = 6;
-  std::map<std::tuple<int, long long, int, long long, int, int>, PathResult> runs_;
-  std::map<std::tuple<int, long long, long long, int, int>, FleetSizing> fleets_;
+  // The leg factors a charging run flew with (zeros without charging or under "hover").
+  using LegKey = std::array<long long, 4>;
+  LegKey leg_key(double flight_time_min, const DroneDesign* drone) const;
+  std::map<std::tuple<int, long long, int, long long, int, int, LegKey>, PathResult> runs_;
+  std::map<std::tuple<int, long long, long long, int, int, LegKey>, FleetSizing> fleets_;
   std::map<int, std::vector<Point2>> stations_;
   std::map<std::tuple<int, long long, int>, VisitOrder> orders_;
   std::map<std::tuple<int, long long, int, long long>, int> remembered_;

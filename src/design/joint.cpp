@@ -225,6 +225,7 @@ JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
       out.best = std::move(fine);
     }
   }
+  if (const auto legs = ev.legs_note(); !legs.empty()) out.notes.push_back(legs);
   if (c_hi_seen > 0) {
     out.notes.push_back(fmt::format("searched stations {}, devices {}, cycles {} to {} a day{}",
                                     fmt::join(station_counts, ", "),

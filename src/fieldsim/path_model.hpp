@@ -112,6 +112,15 @@ struct PathParams {
                                        // thesis stops when the last mirror is clean)
   bool charging = false;               // draw energy and charge (else the battery is unlimited)
   EnergyModel energy;
+  // energy = "legs": the [path.legs] airframe and air the factors above were derived with (the
+  // coupled job derives them again for each drone it designs); empty under "hover".
+  struct LegAirframe {
+    double frontal_area_m2 = 0, drag_coefficient = 0;
+    double cruise_height_m = 0;
+    double air_density_kg_m3 = 1.225;
+    double drive_efficiency = 0.8;
+  };
+  std::optional<LegAirframe> legs;
   bool record_timeline = true;         // off for searches; results are the same
   bool find_drones_needed = true;      // simulate_best_path: fill drones_needed by size_fleet
   double balance_tolerance = 0.03;     // sectors: stop rebalancing when longest / shortest <= 1 + this

@@ -80,6 +80,7 @@ void read_leg_energy(const TomlTable& t, bool by_power, PathParams& p) {
   const auto loaded = factors(mass, p.energy.hover_power_loaded_w, "mass_kg");
   const auto empty = factors(empty_mass, p.energy.hover_power_empty_w, "empty_mass_kg");
   p.energy.charge = EnergyCharge::kLegs;
+  p.legs = PathParams::LegAirframe{drag.frontal_area_m2, drag.drag_coefficient, height, rho, eff};
   p.energy.climb_factor_loaded = loaded.climb;
   p.energy.cruise_factor_loaded = loaded.cruise;
   p.energy.climb_factor_empty = empty.climb;

@@ -177,7 +177,7 @@ CoupledJobResult run_coupled(const Formulation& f, const Catalog* catalog, const
     throw;
   }
   const auto& pe = report.loop.design;
-  report.path = ev.path_params(pe.devices, pe.water_l, pe.drones, pe.design_flight_time_min);
+  report.path = ev.path_params(pe.devices, pe.water_l, pe.drones, pe.design_flight_time_min, pe.drone ? &*pe.drone : nullptr);
   PathParams with_timeline = report.path;
   with_timeline.record_timeline = true;
   report.final_run = simulate_best_path(*field, with_timeline);

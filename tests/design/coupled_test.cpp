@@ -1,6 +1,7 @@
 // The coupled loop and the joint optimum (issue 5): the thesis's loop reproduced on its own
 // fixed-mass drone and battery line, the joint optimum never worse than the loop's design, and
 // each way the period cannot be met reported as infeasible, not as a design.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "catalog/catalog_io.hpp"
+#include "core/units.hpp"
 #include "core/error.hpp"
 #include "design/coupled_loop.hpp"
 #include "design/joint.hpp"
@@ -17,6 +19,7 @@
 #include "formulation/coupled_section.hpp"
 #include "formulation/field_section.hpp"
 #include "formulation/formulation.hpp"
+#include "propulsion/flight_energy.hpp"
 #include "sweep/sweep.hpp"
 
 namespace heliodrone {
@@ -177,6 +180,58 @@ TEST(CoupledLoop, FixedPointIsConsistent) {
   ASSERT_TRUE(again.feasible);
   EXPECT_DOUBLE_EQ(again.drone->capacity_mAh, d.drone->capacity_mAh);
   EXPECT_DOUBLE_EQ(again.field_time_s, d.field_time_s);
+}
+
+TEST(CoupledLegs, EachDesignedDroneFliesItsLegsAtItsOwnPower) {
+  // [path] energy = "legs" in the coupled loop: the charging runs charge the designed drone's
+  // own climb and forward-flight power (its masses, rotors, propeller and hover power with the
+  // [path.legs] airframe), not the [path.legs] drone's (here an 8-rotor 40 kg aircraft).
+  const std::string legs = "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
+                           "[path.legs]\nmass_kg = 40\nrotors = 8\npropeller_diameter_in = 18\n"
+                           "frontal_area_m2 = 0.4\ndrag_coefficient = 1.0\ncruise_height_m = 10\n";
+  auto job = make_job("legs.toml", std::string(kThesisDrone) + kField + legs + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
+  const LoopResult loop = run_coupled_loop(*job->ev);
+  const auto& d = loop.design;
+  ASSERT_TRUE(d.feasible) << d.why;
+  ASSERT_TRUE(d.drone);
+  const auto f = job->ev->leg_factors(&*d.drone);
+  // By hand: leg_power_factors at the design's all-up mass and hover power, and at its mass
+  // without the device with the hover power by m^1.5; climb 10 m in the 10 s take-off, 3 m/s.
+  AirframeDrag drag;
+  drag.frontal_area_m2 = 0.4;
+  drag.drag_coefficient = 1.0;
+  const double loaded_kg = d.drone->auw_g / 1000, empty_kg = d.drone->mass_without_payload_g / 1000;
+  const double dia = units::inch_to_m(d.drone->diameter_in);
+  const auto loaded = leg_power_factors(loaded_kg, d.drone->rotors, dia, 1.225, d.drone->hover_power_w, 0.8, drag, 3.0, 1.0);
+  const auto empty = leg_power_factors(empty_kg, d.drone->rotors, dia, 1.225,
+                                       d.drone->hover_power_w * std::pow(empty_kg / loaded_kg, 1.5), 0.8, drag, 3.0, 1.0);
+  ASSERT_TRUE(loaded && empty);
+  EXPECT_EQ(f.climb_loaded, loaded->climb);
+  EXPECT_EQ(f.cruise_loaded, loaded->cruise);
+  EXPECT_EQ(f.climb_empty, empty->climb);
+  EXPECT_EQ(f.cruise_empty, empty->cruise);
+  EXPECT_GT(f.climb_loaded, 1.0);  // a climb costs more than hover
+  // Not the [path.legs] aircraft's factors.
+  const auto& e = job->f.field->path.energy;
+  EXPECT_GT(std::abs(f.cruise_loaded - e.cruise_factor_loaded), 1e-3);
+  // The point's run is the one its path parameters give (the report re-runs it with them).
+  const PathParams pp = job->ev->path_params(d);
+  EXPECT_EQ(pp.energy.charge, EnergyCharge::kLegs);
+  EXPECT_EQ(pp.energy.cruise_factor_loaded, f.cruise_loaded);
+  EXPECT_EQ(pp.energy.climb_factor_empty, f.climb_empty);
+  const PathResult again = simulate_path(job->field, pp, pp.order);
+  EXPECT_EQ(again.total_s, d.run.total_s);
+  EXPECT_EQ(again.cycles, d.run.cycles);
+  EXPECT_EQ(again.charging_s, d.run.charging_s);
+  // And it differs from a run charged with the [path.legs] aircraft's factors.
+  PathParams other = pp;
+  other.energy.climb_factor_loaded = e.climb_factor_loaded;
+  other.energy.climb_factor_empty = e.climb_factor_empty;
+  other.energy.cruise_factor_loaded = e.cruise_factor_loaded;
+  other.energy.cruise_factor_empty = e.cruise_factor_empty;
+  EXPECT_NE(simulate_path(job->field, other, other.order).charging_s, d.run.charging_s);
+  EXPECT_TRUE(std::any_of(loop.notes.begin(), loop.notes.end(),
+                          [](const std::string& n) { return n.find("energy = \"legs\"") != std::string::npos; }));
 }
 
 TEST(CoupledLoop, NotConvergingWithinTheIterationCapIsASolverFailure) {
