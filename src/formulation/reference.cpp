@@ -359,7 +359,8 @@ std::vector<KeyDoc> make_table() {
        "needs hover_power_w and battery_wh)"},
       {"path.legs", "table", "", "", kNone,
        "energy = \"legs\": the drone whose forward-flight and climb powers scale hover_power_w "
-       "(propulsion/flight_energy.hpp leg_power_factors)"},
+       "(propulsion/flight_energy.hpp leg_power_factors); the coupled job keeps its airframe and air and "
+       "derives the powers for each drone it designs"},
       {"path.legs.mass_kg", "number", "kg", "", lo_open(0, 1000), "all-up mass carrying a device with its water"},
       {"path.legs.empty_mass_kg", "number", "kg", "mass_kg", lo_open(0, 1000),
        "all-up mass without a device (with hover_power_empty_w)"},
