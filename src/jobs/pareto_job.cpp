@@ -354,9 +354,14 @@ ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const P
     const Field field = build_field(*f.field);
     std::function<void(const JointProgress&)> progress;
     if (o.progress_text) {
-      progress = [&](const JointProgress& p) {
-        o.progress_text(fmt::format("coupled front: {} points evaluated, {} drone(s) x {} devices, {:.1f} s", p.evaluated,
-                                    p.drones, p.devices, p.seconds));
+      // One joint search per fleet size: say which of how many (a plant with hundreds of drones
+      // takes minutes), and the time since the front began.
+      const auto start = std::chrono::steady_clock::now();
+      const int most = spec.max_drones;
+      progress = [&o, start, most](const JointProgress& p) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        o.progress_text(fmt::format("coupled front: fleets of {} of {} drones, {} points of this fleet ({} devices), {:.1f} s",
+                                    p.drones, most, p.evaluated, p.devices, s));
       };
     }
     r.coupled_front = pareto::coupled_front(field, f.field->path, spec, *sizer, r.objectives, o.front.reference, progress);
