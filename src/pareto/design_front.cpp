@@ -601,8 +601,8 @@ void Engine::switches_2d(DesignFront&) {
         Vec y;
         double e_max;
       };
-      const auto side = [&](int i) {
-        const Pt& p = pool_[static_cast<std::size_t>(i)];
+      const auto side = [&](int at) {
+        const Pt& p = pool_[static_cast<std::size_t>(at)];
         return Side{p.point.leaf, p.y, p.e_max};
       };
       const Side l = side(li), r = side(ri);
