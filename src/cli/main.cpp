@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -68,6 +71,17 @@ int main(int argc, char** argv) {
     }
   } catch (const CLI::ParseError& e) {
     int status = app.exit(e);
+    // A formulation file given without a subcommand: say which ones take it.
+    if (status != 0 && argc >= 2 && std::string_view(argv[1]).ends_with(".toml")) {
+      std::vector<std::string> names;
+      for (const auto& [sub, runner] : runners) {
+        if (sub) names.push_back(sub->get_name());
+      }
+      std::cerr << "heliodrone: " << argv[1] << " is a formulation: give a subcommand first, e.g. `heliodrone design "
+                << argv[1] << "` (subcommands:";
+      for (const auto& n : names) std::cerr << " " << n;
+      std::cerr << ")\n";
+    }
     return status == 0 ? 0 : kExitBadInput;
   }
   for (auto& [sub, runner] : runners) {

@@ -77,6 +77,8 @@ TEST(ExitStatus, TwoForBadInputWithItsPosition) {
   expect_status("path '" + kField + "' --svg same.svg --timeline same.svg", 2, "--timeline: is the same file as --svg");
   expect_status("path '" + kField + "' --sweep-devices 1..3 --svg s.svg", 2, "--svg: draws one run");
   expect_status("catalog synth --motors 0 --out '" + (scratch() / "cat").string() + "'", 2, "motors = 0");
+  // A formulation without a subcommand: which subcommands take it.
+  expect_status("'" + kField + "'", 2, "is a formulation: give a subcommand first, e.g. `heliodrone design");
   EXPECT_FALSE(fs::exists(scratch() / "cat"));
   // Files: a cell out of range, named by file, line and column.
   const std::string far = write("far.csv", "id,x,y\na,0,50\nb,1e300,50\n");
