@@ -39,7 +39,7 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
   }
 
   // Every feasible point is scored, but only the ones no other beats are kept in full: a point
-  // holds its two flight-path runs, and a plant with hundreds of drones evaluates millions of them.
+  // holds its two flight-path runs, and a plant with hundreds of drones evaluates some 10^5 of them.
   // Exact dominance is transitive, so pruning between the searches keeps the final front's members.
   std::vector<PointEvaluation> seen;
   std::vector<Vec> ys;
