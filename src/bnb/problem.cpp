@@ -576,13 +576,17 @@ Status Problem::set_objective_and_limits(DesignObjective objective, const Constr
   if (auto why = validate_limits(limits, params_.flight); !why.empty()) return Error{ErrorCode::kInvalidInput, why, {}};
   // The items' masks are as they were, so the check can run before anything changes.
   if (auto why = objective_check(objective); !why.empty()) return Error{ErrorCode::kInvalidInput, why, {}};
-  // What refresh() derives from the two alone.
   params_.objective = objective;
   params_.limits = limits;
-  setup_.objective = objective;
-  setup_.limits = limits;
-  setup_.extra_payload_max_kg = objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0;
+  refresh_objective_and_limits();
   return {};
+}
+
+void Problem::refresh_objective_and_limits() {
+  setup_.objective = params_.objective;
+  setup_.limits = params_.limits;
+  setup_.extra_payload_max_kg =
+      params_.objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0;
 }
 
 Status Problem::set_parameter(std::string_view key_path, double value) {
@@ -597,14 +601,12 @@ void Problem::refresh() {
   const auto& prm = params_;
   const auto& c = prm.physics;
   setup_ = SolveSetup{};
-  setup_.objective = prm.objective;
-  setup_.limits = prm.limits;
+  refresh_objective_and_limits();
   setup_.capacity_min_mAh = prm.capacity_min_mAh;
   setup_.capacity_max_mAh = prm.capacity_max_mAh;
   setup_.capacity_step_mAh = prm.capacity_step_mAh;
   setup_.screening_capacities_mAh = prm.screening_capacities_mAh;
   setup_.extra_payload_min_kg = 0;
-  setup_.extra_payload_max_kg = prm.objective == DesignObjective::kMaxPayload ? prm.max_extra_g / 1000.0 : 0;
 
   payload_per_device_kg_ = (prm.device_g + prm.water_g) / 1000.0;
   fixed_mass_kg_ = prm.masses.fixed_g / 1000.0;

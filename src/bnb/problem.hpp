@@ -213,6 +213,8 @@ class Problem {
 
  private:
   void refresh();  // every derived value from params_
+  // The part of refresh() the objective and the limits alone reach (the solve setup's).
+  void refresh_objective_and_limits();
   // "" when the objective is defined for every item, else why not (max-thrust-margin needs every
   // motor+propeller's full-throttle thrust: an unstated one would be an infinite margin).
   std::string objective_check() const { return objective_check(params_.objective); }
