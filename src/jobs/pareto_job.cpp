@@ -66,6 +66,9 @@ json ParetoJobResult::to_json() const {
     const auto& f = design;
     out["optimised"] = to_string(f.optimised);
     std::string prefix = "heliodrone design " + shell_quoted(file);
+    // A catalogue given on the command line is part of the point (the formulation alone would
+    // look for its own).
+    if (catalog_source == "--catalog") prefix += " --catalog " + shell_quoted(catalog_dir);
     for (const auto& o : overrides) prefix += " --set " + shell_quoted(o.path + "=" + o.value);
     for (const auto& p : f.points) {
       json set = json::array();

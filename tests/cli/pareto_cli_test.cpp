@@ -52,6 +52,30 @@ TEST(ParetoCli, JsonCsvAndTable) {
   EXPECT_NE(r.out.find("hypervolume"), std::string::npos);
 }
 
+TEST(ParetoCli, APointsCommandReRunsItWithTheCatalogueGivenOnTheCommandLine) {
+  // A formulation away from its catalogue, which --catalog names: the point's reproduce command,
+  // run through the shell as printed, gives the point's design.
+  const auto dir = scratch_dir("pareto-");
+  fs::copy_file(fs::path(HELIODRONE_SOURCE_DIR) / "formulations/thesis-40min.toml", dir / "away.toml",
+                fs::copy_options::overwrite_existing);
+  const std::string f = "'" + (dir / "away.toml").string() + "'";
+  const std::string cat = " --catalog '" + std::string(HELIODRONE_SOURCE_DIR) + "/catalog'";
+  auto r = run_heliodrone(dir, "pareto " + f + cat + " --objectives mass,flight-time --points 8 --format json" + kSet);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& p = j["points"][j["points"].size() / 2];
+  std::string command = p["reproduce"]["command"].get<std::string>();
+  ASSERT_EQ(command.rfind("heliodrone design ", 0), 0u) << command;
+  EXPECT_NE(command.find("--catalog"), std::string::npos) << command;
+  command = command.substr(std::string("heliodrone ").size()) + " --format json";
+  r = run_heliodrone(dir, command);
+  ASSERT_EQ(r.status, 0) << command << "\n" << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  EXPECT_EQ(d["design"]["label"], p["design"]["label"]) << command;
+  EXPECT_NEAR(d["design"]["capacity_mAh"].get<double>(), p["design"]["capacity_mAh"].get<double>(),
+              1e-6 * p["design"]["capacity_mAh"].get<double>());
+}
+
 TEST(ParetoCli, InfeasibleExitsThreeAndWritesNothing) {
   const auto dir = scratch_dir("pareto-");
   const auto out = dir / "front";
