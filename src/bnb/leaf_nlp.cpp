@@ -15,6 +15,7 @@ FlightLeafNlp::FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, do
 FlightLeafNlp::FlightLeafNlp(const FlightLeaf& leaf, const SolveSetup& setup, double cap_lo_mAh, double cap_hi_mAh)
     : leaf_(leaf), setup_(setup) {
   with_payload_ = setup.objective == DesignObjective::kMaxPayload;
+  with_speed_ = leaf.cruise && leaf.cruise_speed_max_m_s > std::max(leaf.cruise_speed_min_m_s, leaf.headwind_m_s);
   cap_lo_ah_ = cap_lo_mAh / 1000.0;
   cap_hi_ah_ = cap_hi_mAh / 1000.0;
   // Scales from the middle of the range (rows and objective O(1)); a point the models cannot
@@ -42,6 +43,11 @@ void FlightLeafNlp::bounds(std::span<double> x_lower, std::span<double> x_upper,
     x_lower[1] = setup_.extra_payload_min_kg;
     x_upper[1] = setup_.extra_payload_max_kg;
   }
+  if (with_speed_) {
+    const auto k = static_cast<std::size_t>(speed_index());
+    x_lower[k] = std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s);
+    x_upper[k] = leaf_.cruise_speed_max_m_s;
+  }
   for (std::size_t i = 0; i < rows_.size(); ++i) {
     g_lower[i] = -nlp::kInfinity;
     g_upper[i] = 0.0;
@@ -52,7 +58,8 @@ bool FlightLeafNlp::eval(std::span<const double> x, D* f, std::vector<D>* g) con
   const D cap_mAh = D::variable(x[0], 0) * 1000.0;
   const D payload = with_payload_ ? D::variable(x[1], 1) : D(0.0);
   if (!(cap_mAh.v > 0) || !std::isfinite(cap_mAh.v)) return false;
-  const auto pt = flight_point<D>(leaf_, cap_mAh, payload);
+  const D speed = with_speed_ ? D::variable(x[static_cast<std::size_t>(speed_index())], speed_index()) : D(0.0);
+  const auto pt = flight_point<D>(leaf_, cap_mAh, payload, with_speed_ ? &speed : nullptr);
   if (!pt.ok) return false;
   if (f) *f = minimised_objective(setup_.objective, pt.props, pt.state, objective_scale_);
   if (g) {
@@ -98,6 +105,13 @@ std::string FlightLeafNlp::constraint_name(int i) const { return to_string(rows_
 std::vector<double> FlightLeafNlp::default_start() const {
   std::vector<double> x{0.5 * (cap_lo_ah_ + cap_hi_ah_)};
   if (with_payload_) x.push_back(setup_.extra_payload_min_kg);
+  if (with_speed_) {
+    // The best-range speed at the middle capacity (the speed search's answer there).
+    const double lo = std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s);
+    const auto s = flight_point<double>(leaf_, 500.0 * (cap_lo_ah_ + cap_hi_ah_), setup_.extra_payload_min_kg);
+    x.push_back(s.ok ? std::clamp(s.cruise_speed_m_s, lo, leaf_.cruise_speed_max_m_s)
+                     : 0.5 * (lo + leaf_.cruise_speed_max_m_s));
+  }
   return x;
 }
 

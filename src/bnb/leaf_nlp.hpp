@@ -1,6 +1,7 @@
 #pragma once
 // A leaf's continuous problem under the data, motor and lipo models as an NLP: variables
-// capacity [Ah] (and, for max-payload, extra payload [kg]) within given bounds; rows are the
+// capacity [Ah] (and, for max-payload, extra payload [kg]; with min_range_km, the cruise airspeed
+// [m/s]) within given bounds; rows are the
 // constraint table's (model/constraints.hpp constraint_row) at the state of
 // model/flight_model.hpp flight_point, so every constraint and objective of the tables is the
 // same as under the thesis model. First derivatives are exact: forward-mode dual numbers through
@@ -37,7 +38,11 @@ class FlightLeafNlp final : public nlp::NlpProblem {
   // The constraint behind row i.
   Constraint row_constraint(int i) const { return rows_[static_cast<std::size_t>(i)]; }
 
-  int num_variables() const override { return with_payload_ ? 2 : 1; }
+  // Variables: capacity [Ah], then extra payload [kg] (max-payload), then cruise airspeed [m/s]
+  // (min_range_km on: the range row flies at it, so the NLP chooses the speed with the capacity).
+  int num_variables() const override { return 1 + (with_payload_ ? 1 : 0) + (with_speed_ ? 1 : 0); }
+  int payload_index() const { return with_payload_ ? 1 : -1; }
+  int speed_index() const { return with_speed_ ? (with_payload_ ? 2 : 1) : -1; }
   int num_constraints() const override { return static_cast<int>(rows_.size()); }
   void bounds(std::span<double> x_lower, std::span<double> x_upper, std::span<double> g_lower,
               std::span<double> g_upper) const override;
@@ -51,12 +56,12 @@ class FlightLeafNlp final : public nlp::NlpProblem {
   std::vector<double> default_start() const;
 
  private:
-  using D = Dual<2>;
+  using D = Dual<3>;
   bool eval(std::span<const double> x, D* f, std::vector<D>* g) const;
 
   const FlightLeaf& leaf_;
   SolveSetup setup_;
-  bool with_payload_ = false;
+  bool with_payload_ = false, with_speed_ = false;
   double cap_lo_ah_ = 0, cap_hi_ah_ = 0;
   double objective_scale_ = 1;
   ConstraintScales scales_;

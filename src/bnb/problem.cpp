@@ -828,6 +828,12 @@ FlightLeaf Problem::flight_leaf(const Leaf& leaf, const DesignProperties<double>
   f.wind = limits.on(Constraint::kMinWindFlightTime);
   f.wind_m_s = fm.beyond.wind_m_s;
   f.wind_drag_n = fm.beyond.drag_n(c.air_density_kg_m3, fm.beyond.wind_m_s);
+  f.cruise = limits.on(Constraint::kMinRange);
+  f.cruise_speed_min_m_s = fm.beyond.cruise_speed_min_m_s;
+  f.cruise_speed_max_m_s = fm.beyond.cruise_speed_max_m_s;
+  f.headwind_m_s = fm.beyond.wind_m_s;
+  f.flat_plate_area_m2 = fm.beyond.frontal_area_m2 * fm.beyond.drag_coefficient;
+  f.range_needed_m = f.cruise ? 1000.0 * limits.limit(Constraint::kMinRange) : 0.0;
   f.profile_share = profile_share(leaf);
   f.drive_efficiency = fm.propulsion == PropulsionKind::kMomentum ? c.motor_current_share : kAssumedDriveEfficiency;
   return f;

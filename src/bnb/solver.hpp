@@ -143,6 +143,11 @@ struct DesignCheck {
   // Under the lipo battery: loaded voltage and current at the end of the flight (where the
   // currents and full-throttle thrust are checked), and the state of charge there.
   double end_voltage_v = 0, end_current_a = 0, end_soc = 0;
+  // With min_range_km on: the best-range airspeed (within the formulation's cruise range), the
+  // headwind it flies into and the range there (the design's own pack at that speed's power).
+  bool cruise = false;
+  double cruise_speed_m_s = 0, cruise_headwind_m_s = 0, range_km = 0;
+  bool cruise_at_min = false, cruise_at_max = false;  // the best speed is a bound of the cruise range
   std::string models;                        // "propulsion data, battery lipo"
   std::vector<ConstraintCheck> constraints;  // the enabled, applicable ones, in table order
   double worst_violation = 0;                // max over constraints (<= 0 when all hold)

@@ -240,20 +240,47 @@ bool check_at_model(const Problem& pb, const DesignPoint& d, double capacity_mAh
     s.takeoff_motor_current_a = share * climb_w / end_v;
     s.takeoff_battery_current_a = (n * climb_w + fm.extra_power_w()) / end_v;
   }
+  // Level flight at airspeed v: battery power, and the time the design's own pack holds it.
+  auto level_w = [&](double v) -> Expected<double> {
+    const double dv = b.drag_n(rho, v);
+    const double tv = std::hypot(weight, dv) / n;
+    auto at_v = prop.power_curve_at(tv, air);
+    if (!at_v) return at_v.error();
+    const double y = level_flight_induced_ratio(v / hover_induced_velocity_m_s(tv, pair.disk_area_m2, rho));
+    return n * at_v->battery_power_w * ((1 - phi) * y + phi) + dv * v / eta + fm.extra_power_w();
+  };
+  auto time_at = [&](double power_w) -> Expected<double> {
+    if (fm.battery == BatteryKind::kThesis) return c.depth_of_discharge * capacity_ah * 3600.0 * end_v / power_w;
+    auto dis = constant_power_discharge(pb.lipo_pack(fam.family.cells, capacity_ah), power_w);
+    if (!dis) return dis.error();
+    return dis->time_s;
+  };
   if (lim.on(Constraint::kMinWindFlightTime)) {
-    const double dw = b.drag_n(rho, b.wind_m_s);
-    const double tw = std::hypot(weight, dw) / n;
-    auto at_wind = prop.power_curve_at(tw, air);
-    if (!at_wind) return fail(at_wind.error().message);
-    const double y = level_flight_induced_ratio(b.wind_m_s / hover_induced_velocity_m_s(tw, pair.disk_area_m2, rho));
-    const double wind_w = n * at_wind->battery_power_w * ((1 - phi) * y + phi) + dw * b.wind_m_s / eta + fm.extra_power_w();
-    if (fm.battery == BatteryKind::kThesis) {
-      s.wind_flight_time_s = c.depth_of_discharge * capacity_ah * 3600.0 * end_v / wind_w;
-    } else {
-      auto dis = constant_power_discharge(pb.lipo_pack(fam.family.cells, capacity_ah), wind_w);
-      if (!dis) return fail(dis.error().message);
-      s.wind_flight_time_s = dis->time_s;
-    }
+    auto wind_w = level_w(b.wind_m_s);
+    if (!wind_w) return fail(wind_w.error().message);
+    auto t = time_at(*wind_w);
+    if (!t) return fail(t.error().message);
+    s.wind_flight_time_s = *t;
+  }
+  if (lim.on(Constraint::kMinRange)) {
+    // The best-range speed by the optimiser's search (cruise_range); the range there
+    // from the design's own pack (a pack that cannot hold the power flies no distance).
+    DesignProperties<double> lp;
+    if (!pb.leaf_properties(d.leaf, lp)) return fail("the design's items cannot fly together");
+    const FlightLeaf leaf = pb.flight_leaf(d.leaf, lp, lim);
+    const auto best = cruise_range(leaf, auw);
+    if (!best.ok) return fail(best.why);
+    auto cruise_w = level_w(best.speed_m_s);
+    if (!cruise_w) return fail(cruise_w.error().message);
+    auto t = time_at(*cruise_w);
+    s.range_m = t ? std::max(0.0, best.speed_m_s - b.wind_m_s) * *t : 0.0;
+    out.cruise = true;
+    out.cruise_speed_m_s = best.speed_m_s;
+    out.cruise_headwind_m_s = b.wind_m_s;
+    out.range_km = s.range_m / 1000.0;
+    const double lo = std::max(leaf.cruise_speed_min_m_s, leaf.headwind_m_s), hi = leaf.cruise_speed_max_m_s;
+    out.cruise_at_max = best.speed_m_s >= hi - 1e-9 * hi;
+    out.cruise_at_min = !out.cruise_at_max && best.speed_m_s <= lo + 1e-9 * hi;
   }
   append_rows(pb, d, props, s, active_tolerance, out);
   return true;

@@ -53,6 +53,7 @@ void read_flight_beyond_hover(const TomlTable& design, const ConstraintLimits& c
                        c.on(Constraint::kTakeoffBatteryCurrent);
   const bool gust = c.on(Constraint::kGustThrustMargin);
   const bool wind = c.on(Constraint::kMinWindFlightTime);
+  const bool range = c.on(Constraint::kMinRange);
   const auto t = design.table_or_empty("flight");
   auto needed = [&](const char* key, bool used, const char* users, Range range, double& out) {
     if (used) {
@@ -67,15 +68,27 @@ void read_flight_beyond_hover(const TomlTable& design, const ConstraintLimits& c
   needed("climb_rate_m_s", takeoff, "takeoff_motor_current, takeoff_esc_current or takeoff_battery_current",
          Range::left_open(0, 20), b.climb_rate_m_s);
   needed("gust_m_s", gust, "gust_thrust_margin", Range::closed(0, 50), b.gust_m_s);
-  if (gust && !wind) {
-    b.wind_m_s = t.number_or("wind_m_s", 0.0, Range::closed(0, 50));  // the gust on calm air unless stated
+  if ((gust || range) && !wind) {
+    // The gust on calm air, the range in still air, unless stated (the report shows the wind).
+    b.wind_m_s = t.number_or("wind_m_s", 0.0, Range::closed(0, 50));
   } else {
     needed("wind_m_s", wind, "min_wind_flight_time_min", Range::closed(0, 50), b.wind_m_s);
   }
-  needed("frontal_area_m2", gust || wind, "gust_thrust_margin or min_wind_flight_time_min", Range::left_open(0, 100),
-         b.frontal_area_m2);
-  needed("drag_coefficient", gust || wind, "gust_thrust_margin or min_wind_flight_time_min", Range::left_open(0, 5),
-         b.drag_coefficient);
+  const char* drag_users = "gust_thrust_margin, min_wind_flight_time_min or min_range_km";
+  needed("frontal_area_m2", gust || wind || range, drag_users, Range::left_open(0, 100), b.frontal_area_m2);
+  needed("drag_coefficient", gust || wind || range, drag_users, Range::left_open(0, 5), b.drag_coefficient);
+  // The level-flight model leaves the profile power's growth with advance ratio out (under 1 %
+  // of the power to about 15 m/s on these rotors: model/flight_model.hpp), so faster cruise is refused.
+  needed("cruise_speed_max_m_s", range, "min_range_km", Range::left_open(0, 15), b.cruise_speed_max_m_s);
+  if (range) {
+    b.cruise_speed_min_m_s = t.number_or("cruise_speed_min_m_s", 0.0, Range::closed(0, 15));
+    if (b.cruise_speed_min_m_s > b.cruise_speed_max_m_s) {
+      t.fail("cruise_speed_min_m_s", fmt::format("{} is above cruise_speed_max_m_s = {}", b.cruise_speed_min_m_s,
+                                                 b.cruise_speed_max_m_s));
+    }
+  } else if (t.contains("cruise_speed_min_m_s")) {
+    t.fail("cruise_speed_min_m_s", "only used with min_range_km on in [design.constraints]");
+  }
 }
 
 BatteryLine read_line(const TomlTable& t, const std::string& name) {

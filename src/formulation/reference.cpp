@@ -183,18 +183,27 @@ std::vector<KeyDoc> make_table() {
        "flight controller, GNSS, radio and computers, at the battery all flight (research-physics.md: 10-25 W, "
        "unverified); the thesis model's 0.9 current share already holds them, hence its 0"},
       {"design.flight", "table", "", "", kNone,
-       "flight beyond hover: settings of the take-off, wind and gust constraints of [design.constraints] "
+       "flight beyond hover: settings of the take-off, wind, gust and range constraints of [design.constraints] "
        "(model/flight_model.hpp); each key only with a constraint that uses it on"},
       {"design.flight.climb_rate_m_s", "number", "m/s", "none: needed by the takeoff_* constraints", lo_open(0, 20),
        "steady vertical climb rate of the take-off whose motor, ESC and pack currents the takeoff_* constraints check"},
-      {"design.flight.wind_m_s", "number", "m/s", "none with min_wind_flight_time_min; 0 with gust_thrust_margin alone",
-       closed(0, 50), "steady wind the drone holds position in (forward-flight power at that airspeed)"},
+      {"design.flight.wind_m_s", "number", "m/s",
+       "none with min_wind_flight_time_min; 0 with gust_thrust_margin or min_range_km without it", closed(0, 50),
+       "steady wind the drone holds position in (forward-flight power at that airspeed); min_range_km flies into it "
+       "as a headwind"},
       {"design.flight.gust_m_s", "number", "m/s", "none: needed by gust_thrust_margin", closed(0, 50),
        "gust on top of the steady wind that gust_thrust_margin holds position in"},
-      {"design.flight.frontal_area_m2", "number", "m^2", "none: needed by gust_thrust_margin, min_wind_flight_time_min",
-       lo_open(0, 100), "airframe area facing the wind, with payload (FAST-UAV's DJI M600 case: 0.099 m^2)"},
-      {"design.flight.drag_coefficient", "number", "", "none: needed by gust_thrust_margin, min_wind_flight_time_min",
-       lo_open(0, 5), "drag coefficient on frontal_area_m2 (FAST-UAV's DJI M600 case: 0.5)"},
+      {"design.flight.frontal_area_m2", "number", "m^2",
+       "none: needed by gust_thrust_margin, min_wind_flight_time_min, min_range_km", lo_open(0, 100),
+       "airframe area facing the wind, with payload (FAST-UAV's DJI M600 case: 0.099 m^2)"},
+      {"design.flight.drag_coefficient", "number", "",
+       "none: needed by gust_thrust_margin, min_wind_flight_time_min, min_range_km", lo_open(0, 5),
+       "drag coefficient on frontal_area_m2 (FAST-UAV's DJI M600 case: 0.5)"},
+      {"design.flight.cruise_speed_max_m_s", "number", "m/s", "none: needed by min_range_km", lo_open(0, 15),
+       "fastest airspeed the range's cruise may take; the optimiser picks each design's best-range speed up to it "
+       "(above 15 m/s the level-flight model's omitted profile growth would pass 1 % of the power: refused)"},
+      {"design.flight.cruise_speed_min_m_s", "number", "m/s", "0 (with min_range_km)", closed(0, 15),
+       "slowest airspeed the range's cruise may take (at least the headwind, so the drone makes way)"},
   };
   auto filter = [&](const char* domain, const char* what) {
     const std::string d = std::string("design.") + domain;

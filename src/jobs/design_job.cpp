@@ -78,6 +78,12 @@ json design_json(const bnb::DesignRecord& d) {
                       {"rpm", c.rpm},
                       {"torque_nm", c.torque_nm},
                       {"cost_usd", c.cost_usd}};
+  if (c.cruise) {
+    j["performance"]["range_km"] = c.range_km;
+    j["performance"]["best_range_speed_m_s"] = c.cruise_speed_m_s;
+    j["performance"]["range_headwind_m_s"] = c.cruise_headwind_m_s;
+    j["performance"]["best_range_speed_at_limit"] = c.cruise_at_max ? json("max") : c.cruise_at_min ? json("min") : json(nullptr);
+  }
   json rows = json::array();
   for (const auto& row : c.constraints) rows.push_back(constraint_json(row));
   j["constraints"] = rows;
@@ -167,6 +173,13 @@ std::string DesignJobResult::to_table() const {
                      c.flight_time_min, c.auw_kg * 1000, c.payload_kg * 1000, c.cost_usd);
     t += fmt::format("{}hover          {:.0f} W, {:.1f} A from the battery, {:.1f} A per motor, {:.0f} rpm\n", indent,
                      c.hover_power_w, c.hover_current_a, c.motor_current_a, c.rpm);
+    if (c.cruise) {
+      const char* which = c.cruise_at_max ? "the fastest allowed: its best-range speed is above"
+                          : c.cruise_at_min ? "the slowest allowed: its best-range speed is below"
+                                            : "its best-range speed";
+      t += fmt::format("{}range          {:.2f} km at {:.2f} m/s airspeed ({}) into a {:g} m/s headwind\n", indent,
+                       c.range_km, c.cruise_speed_m_s, which, c.cruise_headwind_m_s);
+    }
     return t;
   };
   if (s.design) {

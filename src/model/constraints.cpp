@@ -68,6 +68,11 @@ const std::array<ConstraintDef, kNumConstraints> kTable = {{
      Range::left_open(0, 1e5),
      "flight time holding position in the steady wind [design.flight] wind_m_s (forward-flight power at that "
      "airspeed); the flight-time objective stays the calm hover's; off unless a limit is given"},
+    {Constraint::kMinRange, "min_range_km", Sense::kAtLeast, "km", true, false, kNaN, Range::left_open(0, 1e4),
+     "distance over the ground in level flight on a full battery, at the cruise speed within [design.flight] "
+     "cruise_speed_min_m_s..cruise_speed_max_m_s that goes farthest, into a headwind of [design.flight] wind_m_s "
+     "(0 when not given); the drone chooses the speed (a continuous variable of the leaf); off unless a limit is "
+     "given"},
 }};
 
 }  // namespace
@@ -200,7 +205,8 @@ void reduce_constraint(Constraint c, const DesignProperties<double>& p, double l
     case Constraint::kTakeoffMotorCurrent:
     case Constraint::kTakeoffEscCurrent:
     case Constraint::kTakeoffBatteryCurrent:
-    case Constraint::kMinWindFlightTime: break;  // left out of the closed form (needs_flight_state)
+    case Constraint::kMinWindFlightTime:
+    case Constraint::kMinRange: break;  // left out of the closed form (needs_flight_state)
   }
 }
 

@@ -50,20 +50,21 @@ enum class Constraint {
   kTakeoffBatteryCurrent, // burst C-rating x capacity over the pack current in the climb >= limit
   kGustThrustMargin,      // full-throttle thrust over the thrust to hold position in wind + gust >= limit
   kMinWindFlightTime,     // flight time holding position in the steady wind >= limit [min]
+  kMinRange,              // level-flight distance on a full battery at the best cruise speed >= limit [km]
 };
-inline constexpr int kNumConstraints = 18;
+inline constexpr int kNumConstraints = 19;
 
 // The constraints of flight beyond hover. With any of them on, a leaf is solved by the certified
 // leaf solve (bnb/leaf_solve.hpp) on the flight model's state (model/flight_model.hpp), also
 // under the thesis models (so Bonmin, whose model is the closed form, refuses the problem rather
-// than drop them; sensitivity and Pareto take the certified leaf solve). needs_flight_state: the take-off and wind ones, whose
+// than drop them; sensitivity and Pareto take the certified leaf solve). needs_flight_state: the take-off, wind and range ones, whose
 // values the thesis's design_state does not have; the node relaxations leave them out (a
 // relaxation with fewer constraints still bounds every leaf below it). The gust margin is kept
 // in the node relaxations, as the mass cap it is (reduce_constraint).
 inline bool is_beyond_hover(Constraint c) {
   return c == Constraint::kTakeoffMotorCurrent || c == Constraint::kTakeoffEscCurrent ||
          c == Constraint::kTakeoffBatteryCurrent || c == Constraint::kMinWindFlightTime ||
-         c == Constraint::kGustThrustMargin;
+         c == Constraint::kGustThrustMargin || c == Constraint::kMinRange;
 }
 inline bool needs_flight_state(Constraint c) { return is_beyond_hover(c) && c != Constraint::kGustThrustMargin; }
 
@@ -172,6 +173,7 @@ T constraint_value(Constraint c, const DesignProperties<T>& p, const DesignState
     case Constraint::kTakeoffBatteryCurrent: return s.battery_burst_current_a / s.takeoff_battery_current_a;
     case Constraint::kGustThrustMargin: return p.rotors * p.max_thrust_per_rotor_n / s.gust_thrust_n;
     case Constraint::kMinWindFlightTime: return s.wind_flight_time_s / 60.0;
+    case Constraint::kMinRange: return s.range_m / 1000.0;
   }
   return T(0.0);
 }
@@ -213,6 +215,9 @@ T constraint_row(Constraint c, const DesignProperties<T>& p, const DesignState<T
       return (limit * s.gust_thrust_n - p.rotors * p.max_thrust_per_rotor_n) / (9.81 * scale.mass_kg);
     case Constraint::kMinWindFlightTime:
       return (60.0 * limit * s.battery_current_a - s.wind_flight_time_s * s.battery_current_a) / (scale.current_a * 60.0);
+    case Constraint::kMinRange:
+      // Only in the leaf NLP (needs_flight_state), which needs no convexity: relative shortfall.
+      return (limit - s.range_m / 1000.0) / limit;
   }
   return T(0.0);
 }

@@ -33,6 +33,7 @@ struct DesignState : HoverState<T> {
   T takeoff_battery_current_a = 0;  // the pack in the same climb
   T battery_burst_current_a = 0;    // burst C-rating x capacity
   T wind_flight_time_s = 0;         // holding position in the steady wind
+  T range_m = 0;                    // level flight on a full battery at the cruise speed (min_range_km)
   T gust_thrust_n = 0;              // all rotors: sqrt(W^2 + D(wind + gust)^2)
 };
 

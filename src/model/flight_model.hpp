@@ -49,11 +49,16 @@
 //       the disk tilt, so never optimistic); profile growth (1 + 4.65 mu^2) is left out (under
 //       1 % of the power at mu <= 0.1, i.e. a wind up to about 15 m/s on these rotors);
 //       its flight time C h(n P_w + extra) by the same pack model as the hover's;
-//   gust: all rotors' full-throttle thrust against sqrt(W^2 + D(V + G)^2).
+//   gust: all rotors' full-throttle thrust against sqrt(W^2 + D(V + G)^2);
+//   range (min_range_km): level flight at airspeed V (the wind's P_w with V for the wind) into
+//       a headwind w, (V - w) C h(P_w(V)) metres; V is the leaf's second continuous variable,
+//       in [max(V_min, w), V_max] (V_max <= 15 m/s, where the omitted profile growth stays
+//       under 1 %): the leaf NLP carries it, the exact checks take the best V (cruise_range).
 // eta turns the climb and drag work into battery power: the thesis's shaft share (0.9) under the
 // thesis propulsion, kAssumedDriveEfficiency (0.8) under data and motor. Monotone in the mass,
 // so optimistic_point's lightest point bounds them too: v_h rises with T, so r and V / v_h fall
-// and x, y rise; P_r, T and T_w rise; V_end does not. Tested against flight_energy's full model
+// and x, y rise; P_r, T and T_w rise; V_end does not; the range per Ah falls at every V, so
+// its maximum over V does. Tested against flight_energy's full model
 // (profile split from the rotor's rpm) in tests/model/flight_beyond_hover_test.cpp.
 
 #include <optional>
@@ -81,6 +86,8 @@ struct FlightBeyondHover {
   double gust_m_s = 0;           // on top of the wind (gust margin)
   double frontal_area_m2 = 0;    // airframe drag: 0.5 rho V^2 C_D S
   double drag_coefficient = 0;
+  double cruise_speed_min_m_s = 0;  // the airspeeds the range constraint's cruise may take
+  double cruise_speed_max_m_s = 0;
   double drag_n(double density_kg_m3, double speed_m_s) const {
     return 0.5 * density_kg_m3 * speed_m_s * speed_m_s * drag_coefficient * frontal_area_m2;
   }
@@ -137,6 +144,14 @@ struct FlightLeaf {
   double wind_m_s = 0, wind_drag_n = 0;
   double profile_share = 0;    // phi
   double drive_efficiency = 0.9;  // eta
+  // Range (min_range_km): level flight at the best airspeed in [cruise_speed_min, _max] into a
+  // headwind, airframe drag 0.5 rho V^2 f (f = C_D S). The speed search stops as soon as a speed
+  // flies `range_needed_m` (the constraint's limit), so a feasible point is found without the
+  // search for the best speed (cruise_range below).
+  bool cruise = false;
+  double cruise_speed_min_m_s = 0, cruise_speed_max_m_s = 0, headwind_m_s = 0;
+  double flat_plate_area_m2 = 0;
+  double range_needed_m = 0;
 };
 
 template <class S>
@@ -148,6 +163,7 @@ struct FlightPoint {
   S power_w = 0;            // at the battery terminals
   S end_voltage_v = 0;      // loaded, at the end of the flight
   S wind_time_s_per_ah = 0; // holding position in the wind (FlightLeaf::wind)
+  double cruise_speed_m_s = 0;       // the airspeed state.range_m is flown at (FlightLeaf::cruise)
 };
 
 namespace detail {
@@ -186,11 +202,71 @@ struct PackAt {
   double end_voltage_v = 0, dend_voltage = 0;
 };
 PackAt pack_at(const FlightLeaf& leaf, double power_w);
+
+// Battery power of level flight at `airspeed_m_s` with airframe drag `drag_n` at weight
+// `weight_n` (the file comment's P_w, the wind constraint's and the cruise's). False when the
+// propulsion model has no answer at the thrust (`why` says why).
+template <class S>
+bool level_power(const FlightLeaf& leaf, const S& weight_n, const S& airspeed_m_s, const S& drag_n, S& power_w,
+                 std::string& why) {
+  using std::sqrt;
+  const auto& p = leaf.props;
+  const double n = p.rotors, rho = leaf.air_density_kg_m3, phi = leaf.profile_share, eta = leaf.drive_efficiency;
+  const S t_w = sqrt(weight_n * weight_n + drag_n * drag_n) / n;
+  auto at = leaf.propulsion->power_curve_at(value_of(t_w), AirAndSupply{rho, 0.0});
+  if (!at) {
+    why = at.error().message;
+    return false;
+  }
+  const S rotor_w = lift(t_w, at->battery_power_w, at->dpower_w_per_n);
+  const S y = level_flight_induced_ratio(airspeed_m_s / sqrt(t_w / (2.0 * rho * p.disk_area_m2)));
+  power_w = n * rotor_w * ((1.0 - phi) * y + phi) + drag_n * airspeed_m_s / eta + leaf.extra_power_w;
+  return true;
+}
+
+// Ground distance per Ah of capacity at airspeed V: (V - headwind) h(P_w(V)), 0 when the pack
+// cannot deliver the power (no distance at that speed) or the headwind holds the drone.
+template <class S>
+bool cruise_per_ah(const FlightLeaf& leaf, const S& weight_n, const S& airspeed_m_s, S& per_ah_m, std::string& why) {
+  const S drag = 0.5 * leaf.air_density_kg_m3 * leaf.flat_plate_area_m2 * airspeed_m_s * airspeed_m_s;
+  S power;
+  if (!level_power(leaf, weight_n, airspeed_m_s, drag, power, why)) return false;
+  const S ground = airspeed_m_s - leaf.headwind_m_s;
+  const auto pack = pack_at(leaf, value_of(power));
+  per_ah_m = value_of(ground) > 0 && pack.ok ? ground * lift(power, pack.time_s_per_ah, pack.dtime) : S(0.0);
+  return true;
+}
 }  // namespace detail
 
-// The state at `capacity_mAh` and `extra_payload_kg` (see the file comment).
+// The cruise of the range constraint at all-up mass `mass_kg`: the airspeed in the leaf's
+// cruise range that flies farthest per Ah. Found on a grid of kCruiseGrid + 1 speeds, then by
+// golden-section search in the bracket of every local maximum of the grid (to 1e-9 of the
+// speed range; the range is flat there, so its value is exact to round-off). This is the
+// global maximum when the range per Ah is unimodal between neighbouring grid speeds (at most
+// 1/16 of the cruise range apart), as level flight's power curve makes it (induced power
+// falling with speed, parasitic power rising as V^3); tests/bnb/cruise_range_test.cpp checks it
+// against 3 000 speeds on the shipped catalogue's leaves under all three propulsion models, with
+// and without a headwind (an assumption, not a bound: a speed between grid points that beat
+// the bracket's golden-section best would be missed). The maximum falls as the mass
+// rises (the power does at every speed), which is what the optimistic bounds use.
+// `stop_at_per_ah_m`: a grid speed that flies at least this far ends the search (a feasibility
+// question: flight_point's exact check needs one speed that flies the limit, not the best).
+inline constexpr int kCruiseGrid = 16;
+struct CruiseRange {
+  bool ok = false;
+  std::string why;
+  double speed_m_s = 0, per_ah_m = 0;
+  int evaluations = 0;
+};
+CruiseRange cruise_range(const FlightLeaf& leaf, double mass_kg, double stop_at_per_ah_m = kUnlimited);
+
+// The state at `capacity_mAh` and `extra_payload_kg` (see the file comment). With the range
+// constraint on, the cruise is at `cruise_speed_m_s` when given (the leaf NLP's variable), else
+// at the first speed cruise_range finds that flies the constraint's limit (the best it found
+// when none does); `cruise_search` false leaves the range out (optimistic_point's own).
 template <class S>
-FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const S& extra_payload_kg) {
+FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const S& extra_payload_kg,
+                            const S* cruise_speed_m_s = nullptr, bool cruise_search = true) {
   using detail::lift;
   FlightPoint<S> out;
   out.props = detail::promote<S>(leaf.props);
@@ -253,16 +329,8 @@ FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const
     s.takeoff_battery_current_a = (n * climb_w + leaf.extra_power_w) / end_v;
   }
   if (leaf.wind) {
-    const double d = leaf.wind_drag_n, v = leaf.wind_m_s;
-    const S t_w = sqrt(weight * weight + d * d) / n;
-    auto at_wind = leaf.propulsion->power_curve_at(value_of(t_w), air);
-    if (!at_wind) {
-      out.why = at_wind.error().message;
-      return out;
-    }
-    const S rotor_wind_w = lift(t_w, at_wind->battery_power_w, at_wind->dpower_w_per_n);
-    const S y = level_flight_induced_ratio(v / sqrt(t_w / (2.0 * rho * p.disk_area_m2)));
-    const S wind_w = n * rotor_wind_w * ((1.0 - phi) * y + phi) + d * v / eta + leaf.extra_power_w;
+    S wind_w;
+    if (!detail::level_power(leaf, weight, S(leaf.wind_m_s), S(leaf.wind_drag_n), wind_w, out.why)) return out;
     const auto wind_pack = detail::pack_at(leaf, value_of(wind_w));
     if (!wind_pack.ok) {
       out.why = wind_pack.why;
@@ -270,6 +338,26 @@ FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const
     }
     out.wind_time_s_per_ah = lift(wind_w, wind_pack.time_s_per_ah, wind_pack.dtime);
     s.wind_flight_time_s = out.wind_time_s_per_ah * capacity_mAh * 1e-3;
+  }
+  if (leaf.cruise && (cruise_speed_m_s || cruise_search)) {
+    // At a searched speed the derivative is the envelope's: d/dm at the speed held (exact at an
+    // interior best speed, where d/dV = 0; the NLP's own speed variable is exact everywhere).
+    S speed;
+    if (cruise_speed_m_s) {
+      speed = *cruise_speed_m_s;
+    } else {
+      const double cap_ah = value_of(capacity_mAh) * 1e-3;
+      const auto c = cruise_range(leaf, value_of(m), cap_ah > 0 ? leaf.range_needed_m / cap_ah : kUnlimited);
+      if (!c.ok) {
+        out.why = c.why;
+        return out;
+      }
+      speed = c.speed_m_s;
+    }
+    S per_ah;
+    if (!detail::cruise_per_ah(leaf, weight, speed, per_ah, out.why)) return out;
+    out.cruise_speed_m_s = value_of(speed);
+    s.range_m = per_ah * capacity_mAh * 1e-3;
   }
   out.power_w = power;
   out.end_voltage_v = end_v;

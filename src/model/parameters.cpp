@@ -167,7 +167,10 @@ std::string validate_limits(const ConstraintLimits& limits, const FlightModel& f
                          constraint_def(c).key);
     }
   }
-  for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime}) {
+  if (limits.on(Constraint::kMinRange) && !(b.cruise_speed_max_m_s > 0)) {
+    return "design.constraints.min_range_km needs [design.flight] cruise_speed_max_m_s in the formulation";
+  }
+  for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime, Constraint::kMinRange}) {
     if (limits.on(c) && !(b.frontal_area_m2 > 0 && b.drag_coefficient > 0)) {
       return fmt::format("design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
                          "formulation",

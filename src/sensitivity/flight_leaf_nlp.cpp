@@ -98,13 +98,15 @@ std::unique_ptr<nlp::NlpProblem> FlightLeafParametricNlp::at(std::span<const dou
 
 bool FlightLeafParametricNlp::outputs(std::span<const double> p, std::span<const double> x, std::span<double> q,
                                       std::span<double> dq_dx) const {
-  using D = Dual<2>;
+  using D = Dual<3>;
   const auto owned = make(p, &scales_);
   if (!owned) return false;
   const int n = nlp0_->num_variables();
+  const int ip = nlp0_->nlp().payload_index(), iv = nlp0_->nlp().speed_index();
   const D cap_mAh = D::variable(x[0], 0) * 1000.0;
-  const D payload = n > 1 ? D::variable(x[1], 1) : D(0.0);
-  const auto pt = flight_point<D>(owned->leaf(), cap_mAh, payload);
+  const D payload = ip > 0 ? D::variable(x[static_cast<std::size_t>(ip)], ip) : D(0.0);
+  const D speed = iv > 0 ? D::variable(x[static_cast<std::size_t>(iv)], iv) : D(0.0);
+  const auto pt = flight_point<D>(owned->leaf(), cap_mAh, payload, iv > 0 ? &speed : nullptr);
   if (!pt.ok) return false;
   // Hover power: what the pack delivers (rotors, avionics and payload electronics).
   const D values[kNumOutputs] = {objective_value(owned->setup().objective, pt.props, pt.state), cap_mAh,
@@ -128,7 +130,16 @@ std::optional<std::vector<double>> FlightLeafParametricNlp::exact_solution() con
   const bnb::RelaxedSolution r = bnb::certified_leaf_solve(owned->leaf(), owned->setup(), lo, &stats);
   if (!r.feasible) return std::nullopt;
   std::vector<double> x{r.capacity_mAh / 1000.0};
-  if (owned->num_variables() > 1) x.push_back(r.extra_payload_kg);
+  if (owned->nlp().payload_index() > 0) x.push_back(r.extra_payload_kg);
+  if (owned->nlp().speed_index() > 0) {
+    // The cruise at the certified point: its best-range speed (the range row's best case).
+    const auto pt = flight_point<double>(owned->leaf(), r.capacity_mAh, r.extra_payload_kg);
+    if (!pt.ok) return std::nullopt;
+    const auto& leaf = owned->leaf();
+    const auto best = cruise_range(leaf, pt.state.auw_kg);
+    if (!best.ok) return std::nullopt;
+    x.push_back(best.speed_m_s);
+  }
   method_ = fmt::format("certified leaf solve (relative gap {:g}{})", lo.relative_tolerance,
                         stats.certified ? "" : ", NOT certified");
   // Polish: the certified point is within the gap of the optimum, not on it (a bisection's end

@@ -181,6 +181,38 @@ TEST(DesignJob, ConstraintsBeyondHoverAreShownAndRefusedByBonmin) {
   }
 }
 
+// The shipped range formulation: the range, its speed and headwind in the table and the JSON,
+// the speed said to be the fastest allowed when the best lies above it (a 5 m/s headwind).
+TEST(DesignJob, TheRangeAndItsCruiseSpeedAreShown) {
+  auto f = load_formulation(kSource + "/formulations/range-20km.toml");
+  ASSERT_TRUE(f) << f.error().to_string();
+  const auto r = run(*f);
+  ASSERT_TRUE(r.has_design()) << r.summary.message;
+  const auto& c = r.summary.design->check;
+  ASSERT_TRUE(c.cruise);
+  EXPECT_GE(c.range_km, 20 * (1 - 1e-9));
+  EXPECT_LE(c.range_km, 20 * (1 + 1e-3));  // it binds
+  EXPECT_EQ(c.cruise_headwind_m_s, 5.0);
+  const std::string table = r.to_table();
+  EXPECT_NE(table.find(fmt::format("range          {:.2f} km at {:.2f} m/s airspeed", c.range_km, c.cruise_speed_m_s)),
+            std::string::npos)
+      << table;
+  const auto j = r.to_json()["design"]["performance"];
+  EXPECT_DOUBLE_EQ(j["range_km"].get<double>(), c.range_km);
+  EXPECT_DOUBLE_EQ(j["best_range_speed_m_s"].get<double>(), c.cruise_speed_m_s);
+  EXPECT_DOUBLE_EQ(j["range_headwind_m_s"].get<double>(), 5.0);
+  if (c.cruise_at_max) {
+    EXPECT_EQ(j["best_range_speed_at_limit"], "max");
+    EXPECT_NE(table.find("the fastest allowed"), std::string::npos) << table;
+  }
+  // Without the headwind the same limit costs less battery.
+  auto calm = load_formulation(kSource + "/formulations/range-20km.toml", {{"design.flight.wind_m_s", "0"}});
+  ASSERT_TRUE(calm);
+  const auto rc = run(*calm);
+  ASSERT_TRUE(rc.has_design());
+  EXPECT_LT(rc.summary.objective, r.summary.objective);
+}
+
 TEST(DesignJob, TheOtherJobsRunFromTheLibrary) {
   // The coupled job, the sweep and the flight path, with no command line.
   auto coupled = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml", {}, CoupledJobOptions{});

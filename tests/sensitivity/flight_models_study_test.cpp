@@ -37,6 +37,21 @@ bnb::Problem under(const std::string& propulsion, std::vector<Override> override
   return std::move(*p);
 }
 
+// 25 min of hover and a 30 km range (at the best speed up to 15 m/s, into `wind_m_s`): the
+// range binds on the min-mass design at a smooth best speed. (With a draggier airframe the best
+// speed of the data model's design is where the lipo pack's loaded cut-off starts to end the
+// flight before its usable share: a corner of the range in speed, which the study flags as not
+// stationary rather than report derivatives through it.)
+std::vector<Override> range_binding(const std::string& wind_m_s = "0") {
+  return {{"design.batteries.capacity_step_mAh", "0"},
+          {"design.required_flight_time_min", "25"},
+          {"design.constraints.min_range_km", "30"},
+          {"design.flight.cruise_speed_max_m_s", "15"},
+          {"design.flight.wind_m_s", wind_m_s},
+          {"design.flight.frontal_area_m2", "0.2"},
+          {"design.flight.drag_coefficient", "0.8"}};
+}
+
 SensitivityReport study(const bnb::Problem& p, std::vector<std::string> params, bool ranges = false) {
   StudyOptions o;
   o.parameters = std::move(params);
@@ -68,8 +83,8 @@ double root(F fn, double a, double b) {
 
 // The chosen leaf's continuous optimum with one parameter set, re-solved: the certified leaf
 // solve, then the capacity to round-off by bisection on whatever decides it there (the binding
-// row, or the objective's stationarity for an interior optimum, or a capacity bound). One
-// variable: the max-payload objective is not used here.
+// row, or the objective's stationarity for an interior optimum, or a capacity bound), the cruise
+// speed (with min_range_km) the best at each capacity. The max-payload objective is not used here.
 Outputs leaf_resolve(const bnb::Problem& base, const bnb::Leaf& leaf, const std::string& path, double value) {
   Outputs out;
   bnb::Problem p = base;
@@ -87,10 +102,19 @@ Outputs leaf_resolve(const bnb::Problem& base, const bnb::Leaf& leaf, const std:
   if (!r.feasible) return out;
   const bnb::FlightLeafNlp nlp(fl, setup, setup.capacity_min_mAh, setup.capacity_max_mAh);
   const int m = nlp.num_constraints();
+  // The variables at a capacity: with the range constraint, the cruise at its best speed there
+  // (cruise_range: the range row at its largest, which is what decides feasibility).
+  auto variables = [&](double cap_ah) {
+    std::vector<double> x{cap_ah};
+    if (nlp.speed_index() > 0) {
+      const double mass = props.mass_fixed_kg + props.battery_intercept_kg + props.battery_slope_kg_per_mAh * cap_ah * 1000;
+      x.push_back(cruise_range(fl, mass).speed_m_s);
+    }
+    return x;
+  };
   auto rows = [&](double cap_ah) {
     std::vector<double> g(static_cast<std::size_t>(m));
-    const std::vector<double> x{cap_ah};
-    EXPECT_TRUE(nlp.constraints(x, g));
+    EXPECT_TRUE(nlp.constraints(variables(cap_ah), g));
     return g;
   };
   double c = r.capacity_mAh / 1000.0;
@@ -109,9 +133,8 @@ Outputs leaf_resolve(const bnb::Problem& base, const bnb::Leaf& leaf, const std:
     // at a bound: exact already
   } else {
     auto slope = [&](double x) {
-      std::vector<double> gr(1);
-      const std::vector<double> xs{x};
-      EXPECT_TRUE(nlp.objective_gradient(xs, gr));
+      std::vector<double> gr(static_cast<std::size_t>(nlp.num_variables()));
+      EXPECT_TRUE(nlp.objective_gradient(variables(x), gr));
       return gr[0];
     };
     EXPECT_NE(slope(lo_c) > 0, slope(hi_c) > 0) << "no interior optimum near the certified one";
@@ -234,6 +257,7 @@ TEST(SensitivityFlightModels, DerivativesEqualFiniteDifferencesOfReSolvesUnderDa
                 {"design.constraints.thrust_to_weight", "2.2"}}},  // the thrust ratio binds
       {"motor", {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
                  {"design.constraints.thrust_to_weight", "3.2"}}},  // an interior optimum
+      {"data", range_binding()},  // the range binds: the cruise speed is a variable of the KKT system
   };
   int checked = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -314,6 +338,8 @@ TEST(SensitivityFlightModels, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveT
        {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
         {"design.constraints.thrust_to_weight", "3.3"}},
        "thrust_to_weight", -1},  // max, ">=": time falls
+      {"data", range_binding(), "min_range_km", +1},  // min-mass, ">=": mass rises
+      {"motor", range_binding("3"), "min_range_km", +1},
   };
   for (const auto& c : cases) {
     const bnb::Problem p = under(c.propulsion, c.overrides);
