@@ -48,22 +48,27 @@ void read_radial(const TomlTable& t, RadialStaggerParams& p) {
 }
 
 // [path] energy = "hover" | "legs" and, for legs, the drone of [path.legs] whose forward-flight
-// and climb powers (propulsion/flight_energy.hpp leg_power_factors) scale the hover power.
-void read_leg_energy(const TomlTable& t, bool by_power, PathParams& p) {
+// and climb powers (propulsion/flight_energy.hpp leg_power_factors) scale the hover power. In a
+// coupled formulation (`coupled`: [design] or [coupled] beside [path]) the drone may be left out: the coupled
+// job derives the factors from each drone it designs and needs only the airframe and the air.
+void read_leg_energy(const TomlTable& t, bool by_power, bool coupled, PathParams& p) {
   const bool legs = t.choice_or("energy", "hover", {"hover", "legs"}) == "legs";
   if (!legs) {
     if (t.contains("legs")) t.fail("legs", "only used with energy = \"legs\"");
     return;
   }
-  if (!by_power) {
+  const auto l = t.table("legs");
+  const bool drone_given = l.contains("mass_kg") || l.contains("empty_mass_kg") || l.contains("rotors") ||
+                           l.contains("propeller_diameter_in");
+  if (!by_power && (drone_given || !coupled)) {
     t.fail("energy", "energy = \"legs\" needs the battery as hover_power_w with battery_wh (the parasitic power "
                      "of a leg is absolute watts, not a share of a flight-time budget)");
   }
-  const auto l = t.table("legs");
-  const double mass = l.number("mass_kg", Range::left_open(0, 1000));
-  const double empty_mass = l.number_or("empty_mass_kg", mass, Range::left_open(0, 1000));
-  const int rotors = static_cast<int>(l.integer("rotors", 1, 16));
-  const double diameter_m = units::inch_to_m(l.number("propeller_diameter_in", Range::left_open(0, 200)));
+  if (coupled && !drone_given && by_power) {
+    t.fail("hover_power_w", "with energy = \"legs\" in a coupled formulation, hover_power_w and battery_wh are the "
+                            "[path.legs] drone's (for the path job): give its mass_kg, rotors and "
+                            "propeller_diameter_in too, or neither (each designed drone flies its own legs)");
+  }
   AirframeDrag drag;
   drag.frontal_area_m2 = l.number("frontal_area_m2", Range::left_open(0, 100));
   drag.drag_coefficient = l.number("drag_coefficient", Range::left_open(0, 5));
@@ -71,6 +76,16 @@ void read_leg_energy(const TomlTable& t, bool by_power, PathParams& p) {
   const double rho = l.number_or("air_density_kg_m3", 1.225, Range::left_open(0, 10));
   const double eff = l.number_or("drive_efficiency", kAssumedDriveEfficiency, Range::left_open(0, 1));
   if (height > 0 && !(p.takeoff_s > 0)) t.fail("takeoff_s", "a climb to cruise_height_m needs takeoff_s > 0");
+  p.energy.charge = EnergyCharge::kLegs;
+  p.legs = PathParams::LegAirframe{drag.frontal_area_m2, drag.drag_coefficient, height, rho, eff};
+  if (!drone_given) {
+    p.legs_drone_given = false;  // the coupled job's drones fly their own legs
+    return;
+  }
+  const double mass = l.number("mass_kg", Range::left_open(0, 1000));
+  const double empty_mass = l.number_or("empty_mass_kg", mass, Range::left_open(0, 1000));
+  const int rotors = static_cast<int>(l.integer("rotors", 1, 16));
+  const double diameter_m = units::inch_to_m(l.number("propeller_diameter_in", Range::left_open(0, 200)));
   const double climb_rate = height > 0 ? height / p.takeoff_s : 0.0;
   auto factors = [&](double m, double hover_w, const char* which) {
     auto f = leg_power_factors(m, rotors, diameter_m, rho, hover_w, eff, drag, p.speed_m_s, climb_rate);
@@ -79,15 +94,13 @@ void read_leg_energy(const TomlTable& t, bool by_power, PathParams& p) {
   };
   const auto loaded = factors(mass, p.energy.hover_power_loaded_w, "mass_kg");
   const auto empty = factors(empty_mass, p.energy.hover_power_empty_w, "empty_mass_kg");
-  p.energy.charge = EnergyCharge::kLegs;
-  p.legs = PathParams::LegAirframe{drag.frontal_area_m2, drag.drag_coefficient, height, rho, eff};
   p.energy.climb_factor_loaded = loaded.climb;
   p.energy.cruise_factor_loaded = loaded.cruise;
   p.energy.climb_factor_empty = empty.climb;
   p.energy.cruise_factor_empty = empty.cruise;
 }
 
-void read_path(const TomlTable& t, PathParams& p) {
+void read_path(const TomlTable& t, bool coupled, PathParams& p) {
   p.scenario = scenario_from_string(t.choice_or("scenario", to_string(p.scenario), {"central", "cart"}));
   p.devices = static_cast<int>(t.integer_or("devices", p.devices, 1, 64));
   p.drones = static_cast<int>(t.integer_or("drones", p.drones, 1, 1000));
@@ -148,7 +161,7 @@ void read_path(const TomlTable& t, PathParams& p) {
   } else {
     p.energy = EnergyModel::from_flight_time(t.number_or("flight_time_min", 40, Range::left_open(0, 10000)), rate);
   }
-  read_leg_energy(t, by_power, p);
+  read_leg_energy(t, by_power, coupled, p);
 }
 
 }  // namespace
@@ -195,7 +208,9 @@ FieldSpec read_field_sections(const TomlTable& root, const std::string& base_dir
       }
     }
   }
-  if (auto t = root.optional_table("path")) read_path(*t, spec.path);
+  if (auto t = root.optional_table("path")) {
+    read_path(*t, root.contains("design") || root.contains("coupled"), spec.path);
+  }
   return spec;
 }
 

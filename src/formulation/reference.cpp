@@ -365,12 +365,15 @@ std::vector<KeyDoc> make_table() {
        "how airborne time draws energy: \"hover\" (hover power on every airborne second: the thesis's assumption, "
        "which every shipped thesis and plant formulation states) or \"legs\" (take-offs at the climb power to "
        "[path.legs] cruise_height_m, flights at the forward-flight power at speed_m_s, landings at hover power; "
-       "needs hover_power_w and battery_wh)"},
+       "needs hover_power_w and battery_wh, except in a coupled formulation that leaves the [path.legs] drone out)"},
       {"path.legs", "table", "", "", kNone,
        "energy = \"legs\": the drone whose forward-flight and climb powers scale hover_power_w "
        "(propulsion/flight_energy.hpp leg_power_factors); the coupled job keeps its airframe and air and "
-       "derives the powers for each drone it designs"},
-      {"path.legs.mass_kg", "number", "kg", "", lo_open(0, 1000), "all-up mass carrying a device with its water"},
+       "derives the powers for each drone it designs, so a coupled formulation may leave the drone (mass_kg, "
+       "empty_mass_kg, rotors, propeller_diameter_in) and [path] hover_power_w / battery_wh out (then only the "
+       "coupled job runs it, not `heliodrone path`)"},
+      {"path.legs.mass_kg", "number", "kg", "none; none in a coupled formulation", lo_open(0, 1000),
+       "all-up mass carrying a device with its water"},
       {"path.legs.empty_mass_kg", "number", "kg", "mass_kg", lo_open(0, 1000),
        "all-up mass without a device (with hover_power_empty_w)"},
       {"path.legs.rotors", "integer", "", "", kNone, "rotors, 1..16"},

@@ -29,6 +29,13 @@ PathJobResult run_path_job(const Formulation& f, const PathJobOptions& o) {
   }
   FieldSpec spec = f.field.value_or(FieldSpec{});
   PathParams& p = spec.path;
+  if (p.energy.charge == EnergyCharge::kLegs && !p.legs_drone_given) {
+    throw HeliodroneError(Error{ErrorCode::kInvalidInput,
+                                "[path] energy = \"legs\" here leaves the drone to the coupled job's designs; the path "
+                                "job needs the drone: [path.legs] mass_kg, rotors, propeller_diameter_in and [path] "
+                                "hover_power_w with battery_wh",
+                                SourcePos{f.file, 0, 0, "path.energy"}});
+  }
   if (o.devices) {
     if (*o.devices < 1 || *o.devices > 64) bad_option("--devices", fmt::format("{} must be in [1, 64]", *o.devices));
     p.devices = *o.devices;

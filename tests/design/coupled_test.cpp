@@ -19,6 +19,7 @@
 #include "formulation/coupled_section.hpp"
 #include "formulation/field_section.hpp"
 #include "formulation/formulation.hpp"
+#include "jobs/path_job.hpp"
 #include "propulsion/flight_energy.hpp"
 #include "sweep/sweep.hpp"
 
@@ -232,6 +233,44 @@ TEST(CoupledLegs, EachDesignedDroneFliesItsLegsAtItsOwnPower) {
   EXPECT_NE(simulate_path(job->field, other, other.order).charging_s, d.run.charging_s);
   EXPECT_TRUE(std::any_of(loop.notes.begin(), loop.notes.end(),
                           [](const std::string& n) { return n.find("energy = \"legs\"") != std::string::npos; }));
+}
+
+// A coupled formulation may leave the [path.legs] drone and the [path] battery out: only the
+// path job reads them. The loop's answer is the same as with them; the path job refuses it.
+TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
+  const std::string airframe = "frontal_area_m2 = 0.4\ndrag_coefficient = 1.0\ncruise_height_m = 10\n";
+  const std::string full = "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n[path.legs]\nmass_kg = 40\n"
+                           "rotors = 8\npropeller_diameter_in = 18\n" + airframe;
+  const std::string lean = "energy = \"legs\"\n[path.legs]\n" + airframe;
+  const std::string coupled = "[coupled]\nsizing = \"sweep\"\njoint = false\n";
+  auto with = make_job("legs-full.toml", std::string(kThesisDrone) + kField + full + coupled);
+  auto without = make_job("legs-lean.toml", std::string(kThesisDrone) + kField + lean + coupled);
+  EXPECT_TRUE(with->f.field->path.legs_drone_given);
+  EXPECT_FALSE(without->f.field->path.legs_drone_given);
+  const LoopResult a = run_coupled_loop(*with->ev), b = run_coupled_loop(*without->ev);
+  ASSERT_TRUE(a.design.feasible && b.design.feasible) << a.design.why << b.design.why;
+  EXPECT_EQ(a.design.drone->capacity_mAh, b.design.drone->capacity_mAh);
+  EXPECT_EQ(a.design.run.total_s, b.design.run.total_s);
+  EXPECT_EQ(a.design.run.charging_s, b.design.run.charging_s);
+  EXPECT_EQ(a.design.run.cycles, b.design.run.cycles);
+  // The path job has no drone to fly.
+  try {
+    (void)jobs::run_path_job(without->f, jobs::PathJobOptions{});
+    ADD_FAILURE() << "the path job ran a formulation without its drone";
+  } catch (const HeliodroneError& e) {
+    EXPECT_NE(e.error().message.find("[path.legs] mass_kg"), std::string::npos) << e.error().message;
+  }
+  // Half a drone, or a battery without one, is refused by name.
+  auto half = load_formulation(write_formulation("legs-half.toml", std::string(kThesisDrone) + kField +
+                                                                       "energy = \"legs\"\n[path.legs]\nmass_kg = 40\n" +
+                                                                       airframe + coupled));
+  ASSERT_FALSE(half);
+  EXPECT_NE(half.error().message.find("hover_power_w"), std::string::npos) << half.error().message;
+  auto battery = load_formulation(write_formulation(
+      "legs-battery.toml", std::string(kThesisDrone) + kField + "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
+                               "[path.legs]\n" + airframe + coupled));
+  ASSERT_FALSE(battery);
+  EXPECT_NE(battery.error().to_string().find("mass_kg"), std::string::npos) << battery.error().to_string();
 }
 
 TEST(CoupledLoop, NotConvergingWithinTheIterationCapIsASolverFailure) {
