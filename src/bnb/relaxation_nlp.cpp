@@ -18,8 +18,14 @@ RelaxationNlp::RelaxationNlp(const DesignProperties<double>& props, const SolveS
   scales_.current_a = std::max(1e-3, s.battery_current_a);
   scales_.cost_usd = std::max(1e-3, s.cost_usd);
   objective_scale_ = std::max(1e-6, std::abs(objective_value(setup.objective, props_, s)));
+  // The rows append_constraint_rows gives, in its order: the take-off, wind and range
+  // constraints have no row here (their state is the flight model's; a relaxation without them
+  // still bounds). Counting them made every node NLP of such a problem fail on the row count.
   for (const auto& d : constraint_table()) {
-    if (setup_.limits.on(d.id) && applies(d.id, props_) && d.id != Constraint::kCellVoltage) rows_.push_back(d.id);
+    if (setup_.limits.on(d.id) && applies(d.id, props_) && d.id != Constraint::kCellVoltage &&
+        !needs_flight_state(d.id)) {
+      rows_.push_back(d.id);
+    }
   }
 }
 

@@ -111,6 +111,8 @@ TEST(FlightModels, BranchAndBoundAgreesWithEnumerationWithConstraintsBeyondHover
       bnb_opt.enumerate_below = 8;
       const Summary found = solve(*problem, bnb_opt);
       ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n" << found.full_report();
+      // The node NLPs run without the take-off and wind rows (they once counted them and all failed).
+      EXPECT_EQ(found.failed_nodes, 0) << inst.label;
       if (truth.status == SolveStatus::kInfeasible) {
         ++infeasible;
         continue;

@@ -303,6 +303,7 @@ TEST(CruiseRange, BranchAndBoundAgreesWithEnumeration) {
       bnb_opt.enumerate_below = 8;
       const Summary found = solve(*problem, bnb_opt);
       ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label;
+      EXPECT_EQ(found.failed_nodes, 0) << inst.label;
       if (truth.status != SolveStatus::kOptimal) continue;
       ++optimal;
       EXPECT_NEAR(found.objective, truth.objective, 1e-6 * std::max(1.0, std::abs(truth.objective))) << inst.label;
@@ -378,6 +379,19 @@ TEST(CruiseRange, CruiseSettingsAreNeededAndChecked) {
   bool shown = false;
   for (const auto& d : ok->defaults) shown = shown || d.path == "design.flight.cruise_speed_min_m_s";
   EXPECT_TRUE(shown) << "the minimum cruise speed the search used is listed among the defaults";
+  // A parameter (a --set, a batch case) that switches the range on where the formulation gave no
+  // cruise settings is refused, not run on zeros; the limit itself is a parameter.
+  auto plain_f = load_formulation(f);
+  ASSERT_TRUE(plain_f);
+  auto plain = Problem::build(*plain_f, shipped_catalog());
+  ASSERT_TRUE(plain);
+  const Status set = plain->set_parameter("design.constraints.min_range_km", 10.0);
+  ASSERT_FALSE(set);
+  EXPECT_NE(set.error().message.find("cruise_speed_max_m_s"), std::string::npos) << set.error().message;
+  auto pb = Problem::build(*ok, shipped_catalog());
+  ASSERT_TRUE(pb);
+  ASSERT_TRUE(pb->set_parameter("design.constraints.min_range_km", 12.5));
+  EXPECT_DOUBLE_EQ(pb->setup().limits.limit(Constraint::kMinRange), 12.5);
 }
 
 }  // namespace
