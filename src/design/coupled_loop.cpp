@@ -36,6 +36,7 @@ const char* to_string(PointFailure f) {
     case PointFailure::kCycles: return "cycles";
     case PointFailure::kDrones: return "drones";
     case PointFailure::kBuffer: return "buffer";
+    case PointFailure::kLegs: return "legs";
   }
   return "?";
 }
@@ -304,6 +305,12 @@ PointEvaluation CoupledEvaluator::evaluate(int devices, int cycles, double water
                             water_l));
   }
   pe.flight_time_min = pe.drone->flight_time_min;
+  try {
+    (void)leg_factors(&*pe.drone);
+  } catch (const HeliodroneError& e) {
+    if (e.error().code != ErrorCode::kInfeasible) throw;
+    return fail(PointFailure::kLegs, e.error().message);
+  }
   try {
     pe.run = path_run(devices, water_l, drones, pe.design_flight_time_min, stations, &*pe.drone);
   } catch (const HeliodroneError& e) {
@@ -604,7 +611,8 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
       case PointFailure::kNone:
       case PointFailure::kWater: break;  // the next water fixes it
       case PointFailure::kNoDrone:
-      case PointFailure::kBuffer: infeasible(pe.why);
+      case PointFailure::kBuffer:
+      case PointFailure::kLegs: infeasible(pe.why);
       case PointFailure::kPath:
         // A relocation longer than a battery allows: a station inside the field fixes it.
         if (!add_station(pe.why, rec)) {

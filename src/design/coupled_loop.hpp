@@ -47,7 +47,9 @@
 namespace heliodrone {
 
 // The first rule a point breaks.
-enum class PointFailure { kNone, kWater, kNoDrone, kPath, kCycles, kDrones, kBuffer };
+// kLegs: the designed drone has no leg powers ([path] energy = "legs": its hover power below its
+// rotors' profile power at the [path.legs] drive efficiency); no station or fleet size helps.
+enum class PointFailure { kNone, kWater, kNoDrone, kPath, kCycles, kDrones, kBuffer, kLegs };
 const char* to_string(PointFailure f);
 
 struct PointEvaluation {

@@ -273,6 +273,22 @@ TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
   EXPECT_NE(battery.error().to_string().find("mass_kg"), std::string::npos) << battery.error().to_string();
 }
 
+// A designed drone with no leg powers (here: a drive efficiency so low that its shaft power is
+// below its rotors' profile power) fails the loop by that reason, at once: no station is added
+// for it (it was once taken for a relocation a battery could not fly).
+TEST(CoupledLegs, ADroneThatCannotFlyItsLegsIsInfeasibleByName) {
+  const std::string legs = "energy = \"legs\"\n[path.legs]\nfrontal_area_m2 = 0.4\ndrag_coefficient = 1.0\n"
+                           "cruise_height_m = 10\ndrive_efficiency = 0.02\n";
+  auto job = make_job("legs-bad.toml", std::string(kThesisDrone) + kField + legs +
+                                           "[coupled]\nsizing = \"sweep\"\njoint = false\nmax_stations = 4\n");
+  std::string msg;
+  EXPECT_EQ(code_of([&] { run_coupled_loop(*job->ev); }, &msg), ErrorCode::kInfeasible);
+  EXPECT_NE(msg.find("its legs at 3 m/s"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("profile power"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("max_stations"), std::string::npos) << msg;
+  EXPECT_STREQ(to_string(PointFailure::kLegs), "legs");
+}
+
 TEST(CoupledLoop, NotConvergingWithinTheIterationCapIsASolverFailure) {
   auto job = make_job("cap.toml", std::string(kThesisDrone) + kField +
                                       "[coupled]\nsizing = \"sweep\"\njoint = false\nmax_iterations = 1\n");
