@@ -102,14 +102,7 @@ TEST(FlightModels, BranchAndBoundAgreesWithEnumerationWithConstraintsBeyondHover
       const auto inst = with_beyond_hover(testing::with_models(testing::random_instance(seed, 4, 2), m), seed);
       auto problem = testing::build_problem(inst);
       ASSERT_TRUE(problem) << problem.error().to_string();
-      SolverOptions truth_opt;
-      truth_opt.solver = SolverKind::kEnumerate;
-      truth_opt.nlp = "none";
-      const Summary truth = solve(*problem, truth_opt);
-      SolverOptions bnb_opt;
-      bnb_opt.nlp = "ipopt";
-      bnb_opt.enumerate_below = 8;
-      const Summary found = solve(*problem, bnb_opt);
+      const auto [truth, found] = testing::enumerate_and_branch(*problem);
       ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n" << found.full_report();
       // The node NLPs run without the take-off and wind rows (they once counted them and all failed).
       EXPECT_EQ(found.failed_nodes, 0) << inst.label;

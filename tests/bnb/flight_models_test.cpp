@@ -21,14 +21,7 @@ TEST(FlightModels, BranchAndBoundAgreesWithEnumeration) {
       const auto inst = testing::with_models(testing::random_instance(seed, 4, 2), m);
       auto problem = testing::build_problem(inst);
       ASSERT_TRUE(problem) << problem.error().to_string();
-      SolverOptions truth_opt;
-      truth_opt.solver = SolverKind::kEnumerate;
-      truth_opt.nlp = "none";
-      const Summary truth = solve(*problem, truth_opt);
-      SolverOptions bnb_opt;
-      bnb_opt.nlp = "ipopt";
-      bnb_opt.enumerate_below = 8;
-      const Summary found = solve(*problem, bnb_opt);
+      const auto [truth, found] = testing::enumerate_and_branch(*problem);
       t_enum += truth.seconds_total;
       t_bnb += found.seconds_total;
       leaves_enum += truth.leaf_solves;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bnb/problem.hpp"
+#include "bnb/solver.hpp"
 #include "formulation/design_section.hpp"
 #include "synth/synth.hpp"
 
@@ -123,6 +124,21 @@ inline RandomInstance with_models(RandomInstance inst, const ModelChoice& m) {
   if (m.battery == BatteryKind::kLipo) inst.constants.depth_of_discharge = 0.8;
   inst.label += std::string(" ") + m.name;
   return inst;
+}
+
+// The truth (enumeration, exact leaf solves only) and the branch-and-bound (node NLPs through
+// `nlp`, enumerating only below 8 leaves so the instances really branch) on one problem.
+struct TruthAndFound {
+  Summary truth, found;
+};
+inline TruthAndFound enumerate_and_branch(const Problem& problem, const std::string& nlp = "ipopt") {
+  SolverOptions truth_opt;
+  truth_opt.solver = SolverKind::kEnumerate;
+  truth_opt.nlp = "none";
+  SolverOptions bnb_opt;
+  bnb_opt.nlp = nlp;
+  bnb_opt.enumerate_below = 8;
+  return {solve(problem, truth_opt), solve(problem, bnb_opt)};
 }
 
 }  // namespace heliodrone::bnb::testing
