@@ -106,11 +106,13 @@ std::vector<double> FlightLeafNlp::default_start() const {
   std::vector<double> x{0.5 * (cap_lo_ah_ + cap_hi_ah_)};
   if (with_payload_) x.push_back(setup_.extra_payload_min_kg);
   if (with_speed_) {
-    // The best-range speed at the middle capacity (the speed search's answer there).
-    const double lo = std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s);
-    const auto s = flight_point<double>(leaf_, 500.0 * (cap_lo_ah_ + cap_hi_ah_), setup_.extra_payload_min_kg);
-    x.push_back(s.ok ? std::clamp(s.cruise_speed_m_s, lo, leaf_.cruise_speed_max_m_s)
-                     : 0.5 * (lo + leaf_.cruise_speed_max_m_s));
+    // The best-range speed at the middle capacity's mass.
+    const auto& p = leaf_.props;
+    const double mass = p.mass_fixed_kg + p.battery_intercept_kg + p.battery_slope_kg_per_mAh * 1000.0 * x[0] +
+                        (with_payload_ ? x[1] : 0.0);
+    const auto best = cruise_range(leaf_, mass);
+    x.push_back(best.ok ? best.speed_m_s
+                        : 0.5 * (std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s) + leaf_.cruise_speed_max_m_s));
   }
   return x;
 }

@@ -263,9 +263,10 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
     }
     if (!closed_form) {
       rep.notes.push_back(fmt::format(
-          "the continuous problem flies {} propulsion and the {} battery: exact first derivatives in capacity (dual "
+          "the continuous problem flies {} propulsion and the {} battery: exact first derivatives in capacity{} (dual "
           "numbers through flight_point), its Hessian by central differences of them; {}",
           propulsion_model_name(problem.flight_model().propulsion), to_string(problem.flight_model().battery),
+          problem.setup().limits.on(Constraint::kMinRange) ? " and the range's cruise speed" : "",
           problem.flight_model().propulsion == PropulsionKind::kData
               ? "measured tables are monotone cubic interpolants (C1 only): a parameter whose one-sided derivatives "
                 "differ (a table node at the point) is reported as not differentiable"
