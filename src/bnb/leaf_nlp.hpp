@@ -51,6 +51,9 @@ class FlightLeafNlp final : public nlp::NlpProblem {
   bool constraints(std::span<const double> x, std::span<double> g) const override;
   bool constraint_jacobian(std::span<const double> x, std::span<double> jacobian) const override;
   std::string constraint_name(int i) const override;
+  std::string variable_name(int i) const override {
+    return i == 0 ? "capacity" : i == speed_index() ? "cruise speed" : "extra payload";
+  }
 
   // A start point: the middle of the capacity range (and the lower payload bound).
   std::vector<double> default_start() const;

@@ -45,6 +45,7 @@ class RelaxationNlp final : public nlp::NlpProblem {
   bool lagrangian_hessian(std::span<const double> x, double sigma, std::span<const double> lambda,
                           std::span<double> hessian_lower) const override;
   std::string constraint_name(int i) const override;
+  std::string variable_name(int i) const override { return i == 0 ? "capacity" : "extra payload"; }
 
   // The objective in its own units (min, kg, USD) at a solution x.
   double objective_in_units(std::span<const double> x) const;

@@ -38,8 +38,9 @@ class NlpProblem {
     (void)x, (void)sigma, (void)lambda, (void)hessian_lower;
     return false;
   }
-  // Names for reports ("thrust_to_weight"); default "g0", "g1", ...
+  // Names for reports ("thrust_to_weight", "capacity"); default "g0", "g1", ... and "x0", "x1", ...
   virtual std::string constraint_name(int i) const { return "g" + std::to_string(i); }
+  virtual std::string variable_name(int i) const { return "x" + std::to_string(i); }
 };
 
 inline constexpr double kInfinity = 1e20;

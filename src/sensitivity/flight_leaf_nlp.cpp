@@ -42,6 +42,7 @@ class FlightLeafParametricNlp::Owned final : public nlp::NlpProblem {
     return nlp_->constraint_jacobian(x, j);
   }
   std::string constraint_name(int i) const override { return nlp_->constraint_name(i); }
+  std::string variable_name(int i) const override { return nlp_->variable_name(i); }
 
  private:
   std::shared_ptr<const PropulsionModel> model_;

@@ -98,9 +98,8 @@ json end_json(const RangeEnd& e) {
           {"chosen_feasible", std::isfinite(e.chosen_objective)}};
 }
 
-std::string bound_name(const ActiveConstraint& a) {
-  const char* var = a.index == 0 ? "capacity" : "extra payload";
-  return fmt::format("{} {} bound", var, a.kind == ActiveConstraint::kUpperBound ? "upper" : "lower");
+std::string bound_name(const nlp::NlpProblem& nlp, const ActiveConstraint& a) {
+  return fmt::format("{} {} bound", nlp.variable_name(a.index), a.kind == ActiveConstraint::kUpperBound ? "upper" : "lower");
 }
 
 }  // namespace
@@ -305,7 +304,7 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
     rep.linear_solver = to_string(kkt.solver_used);
     rep.kkt_size = kkt.kkt_size;
     for (const auto& a : kkt.active) {
-      rep.active_set.push_back(a.kind == ActiveConstraint::kRow ? nlp0.constraint_name(a.index) : bound_name(a));
+      rep.active_set.push_back(a.kind == ActiveConstraint::kRow ? nlp0.constraint_name(a.index) : bound_name(nlp0, a));
     }
     const double sigma = is_maximised(params.objective) ? -1.0 : 1.0;
     const double s_f = leaf_nlp->objective_scale();

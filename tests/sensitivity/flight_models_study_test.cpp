@@ -4,6 +4,7 @@
 // continuous optimum, the objective's against full branch-and-bound re-solves, shadow prices
 // against re-solves with the limit moved, range ends against enumeration and each constraint
 // switched off against a re-solve; the new model settings studied as parameters.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -466,6 +467,29 @@ TEST(SensitivityFlightModels, AThesisProblemStudiedInAvionicsWattsLeavesTheClose
   // Avionics: more watts, a heavier drone for the same 40 min.
   EXPECT_GT(flown.parameters[1].d_objective, 0);
   EXPECT_GT(flown.parameters[1].d_hover_power_w, 1);
+}
+
+}  // namespace
+}  // namespace heliodrone::sensitivity
+
+namespace heliodrone::sensitivity {
+namespace {
+
+// range-20km flies into 5 m/s, so its best cruise lies above the 15 m/s allowed: the active set
+// names the range row and the cruise speed's upper bound (the NLP's third variable, not a payload).
+TEST(SensitivityFlightModels, TheRangesCruiseSpeedAtItsLimitIsNamedInTheActiveSet) {
+  auto f = load_formulation(kSource + "/formulations/range-20km.toml");
+  ASSERT_TRUE(f) << f.error().to_string();
+  auto p = bnb::Problem::build(*f, shipped());
+  ASSERT_TRUE(p) << p.error().to_string();
+  const SensitivityReport r = study(*p, {"design.payload.water_g"});
+  ASSERT_TRUE(r.validity.valid()) << r.validity.why;
+  const auto has = [&](const std::string& name) {
+    return std::find(r.active_set.begin(), r.active_set.end(), name) != r.active_set.end();
+  };
+  EXPECT_TRUE(has("min_range_km"));
+  EXPECT_TRUE(has("cruise speed upper bound"));
+  for (const auto& a : r.active_set) EXPECT_EQ(a.find("payload"), std::string::npos) << a;
 }
 
 }  // namespace
