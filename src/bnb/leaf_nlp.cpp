@@ -111,8 +111,8 @@ std::vector<double> FlightLeafNlp::default_start() const {
     const double mass = p.mass_fixed_kg + p.battery_intercept_kg + p.battery_slope_kg_per_mAh * 1000.0 * x[0] +
                         (with_payload_ ? x[1] : 0.0);
     const auto best = cruise_range(leaf_, mass);
-    x.push_back(best.ok ? best.speed_m_s
-                        : 0.5 * (std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s) + leaf_.cruise_speed_max_m_s));
+    const double lo = std::max(leaf_.cruise_speed_min_m_s, leaf_.headwind_m_s);
+    x.push_back(best.ok ? best.speed_m_s : 0.5 * (lo + leaf_.cruise_speed_max_m_s));
   }
   return x;
 }

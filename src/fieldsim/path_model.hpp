@@ -121,9 +121,10 @@ struct PathParams {
     double drive_efficiency = 0.8;
   };
   std::optional<LegAirframe> legs;
-  // False in a coupled formulation ([design] or [coupled] beside [path]) whose energy = "legs" leaves the
-  // drone to each design: no [path.legs] drone and no [path] hover_power_w / battery_wh, so the
-  // factors above are 1 and the path job refuses to run it (the coupled job derives its own).
+  // False in a coupled formulation ([design] or [coupled] beside [path]) whose energy = "legs"
+  // leaves the drone to each design: no [path.legs] drone and no [path] hover_power_w /
+  // battery_wh, so the factors above are 1 and the path job refuses to run it (the coupled job
+  // derives its own).
   bool legs_drone_given = true;
   bool record_timeline = true;         // off for searches; results are the same
   bool find_drones_needed = true;      // simulate_best_path: fill drones_needed by size_fleet

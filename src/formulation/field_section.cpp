@@ -49,8 +49,9 @@ void read_radial(const TomlTable& t, RadialStaggerParams& p) {
 
 // [path] energy = "hover" | "legs" and, for legs, the drone of [path.legs] whose forward-flight
 // and climb powers (propulsion/flight_energy.hpp leg_power_factors) scale the hover power. In a
-// coupled formulation (`coupled`: [design] or [coupled] beside [path]) the drone may be left out: the coupled
-// job derives the factors from each drone it designs and needs only the airframe and the air.
+// coupled formulation (`coupled`: [design] or [coupled] beside [path]) the drone may be left
+// out: the coupled job derives the factors from each drone it designs and needs only the
+// airframe and the air.
 void read_leg_energy(const TomlTable& t, bool by_power, bool coupled, PathParams& p) {
   const bool legs = t.choice_or("energy", "hover", {"hover", "legs"}) == "legs";
   if (!legs) {

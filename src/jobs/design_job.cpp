@@ -82,7 +82,8 @@ json design_json(const bnb::DesignRecord& d) {
     j["performance"]["range_km"] = c.range_km;
     j["performance"]["best_range_speed_m_s"] = c.cruise_speed_m_s;
     j["performance"]["range_headwind_m_s"] = c.cruise_headwind_m_s;
-    j["performance"]["best_range_speed_at_limit"] = c.cruise_at_max ? json("max") : c.cruise_at_min ? json("min") : json(nullptr);
+    j["performance"]["best_range_speed_at_limit"] =
+        c.cruise_at_max ? json("max") : c.cruise_at_min ? json("min") : json(nullptr);
   }
   json rows = json::array();
   for (const auto& row : c.constraints) rows.push_back(constraint_json(row));

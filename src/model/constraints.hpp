@@ -57,10 +57,11 @@ inline constexpr int kNumConstraints = 19;
 // The constraints of flight beyond hover. With any of them on, a leaf is solved by the certified
 // leaf solve (bnb/leaf_solve.hpp) on the flight model's state (model/flight_model.hpp), also
 // under the thesis models (so Bonmin, whose model is the closed form, refuses the problem rather
-// than drop them; sensitivity and Pareto take the certified leaf solve). needs_flight_state: the take-off, wind and range ones, whose
-// values the thesis's design_state does not have; the node relaxations leave them out (a
-// relaxation with fewer constraints still bounds every leaf below it). The gust margin is kept
-// in the node relaxations, as the mass cap it is (reduce_constraint).
+// than drop them; sensitivity and Pareto take the certified leaf solve). needs_flight_state:
+// the take-off, wind and range ones, whose values the thesis's design_state does not have; the
+// node relaxations leave them out (a relaxation with fewer constraints still bounds every leaf
+// below it). The gust margin is kept in the node relaxations, as the mass cap it is
+// (reduce_constraint).
 inline bool is_beyond_hover(Constraint c) {
   return c == Constraint::kTakeoffMotorCurrent || c == Constraint::kTakeoffEscCurrent ||
          c == Constraint::kTakeoffBatteryCurrent || c == Constraint::kMinWindFlightTime ||

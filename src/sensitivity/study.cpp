@@ -99,7 +99,8 @@ json end_json(const RangeEnd& e) {
 }
 
 std::string bound_name(const nlp::NlpProblem& nlp, const ActiveConstraint& a) {
-  return fmt::format("{} {} bound", nlp.variable_name(a.index), a.kind == ActiveConstraint::kUpperBound ? "upper" : "lower");
+  const char* side = a.kind == ActiveConstraint::kUpperBound ? "upper" : "lower";
+  return fmt::format("{} {} bound", nlp.variable_name(a.index), side);
 }
 
 }  // namespace
