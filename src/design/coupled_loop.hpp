@@ -93,7 +93,8 @@ class CoupledEvaluator {
   // [path] energy = "legs": the phases' multiples of hover power for a designed drone, from its
   // all-up and empty masses, rotors, propeller and hover power with the [path.legs] airframe and
   // air (physics/forward_flight.hpp via leg_power_factors); without a drone, or under "hover",
-  // [path]'s own. Throws kInfeasible (naming the drone) when its forward flight has no solution.
+  // [path]'s own. Throws kInfeasible (naming the drone) when it has no leg powers (its hover
+  // power below its rotors' profile power at the drive efficiency: leg_power_factors).
   struct LegFactors {
     double climb_loaded = 1, cruise_loaded = 1, climb_empty = 1, cruise_empty = 1;
   };

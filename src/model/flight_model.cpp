@@ -138,15 +138,14 @@ FlightPoint<double> optimistic_point(const FlightLeaf& leaf, double cap_lo_mAh, 
   // So is the range per Ah at every speed (the power rises with the mass): the bound over all
   // speeds at the lightest point, at the largest capacity.
   if (leaf.cruise) {
-    const double cap_ah = cap_hi_mAh * 1e-3;
-    const auto c = cruise_range(leaf, s.auw_kg, cap_ah > 0 ? leaf.range_needed_m / cap_ah : kUnlimited);
+    const auto c = cruise_to_limit(leaf, s.auw_kg, cap_hi_mAh);
     if (!c.ok) {
       out.ok = false;
       out.why = c.why;
       return out;
     }
     out.cruise_speed_m_s = c.speed_m_s;
-    s.range_m = c.per_ah_m * cap_ah;
+    s.range_m = c.per_ah_m * cap_hi_mAh * 1e-3;
   }
   s.payload_kg = p.device_payload_kg + x_hi_kg;
   return out;  // cost stays at cap_lo, mass and currents at (cap_lo, x_lo)

@@ -259,6 +259,11 @@ struct CruiseRange {
   int evaluations = 0;
 };
 CruiseRange cruise_range(const FlightLeaf& leaf, double mass_kg, double stop_at_per_ah_m = kUnlimited);
+// The same, stopping at the first speed that flies the constraint's limit on `capacity_mAh`.
+inline CruiseRange cruise_to_limit(const FlightLeaf& leaf, double mass_kg, double capacity_mAh) {
+  const double cap_ah = capacity_mAh * 1e-3;
+  return cruise_range(leaf, mass_kg, cap_ah > 0 ? leaf.range_needed_m / cap_ah : kUnlimited);
+}
 
 // The state at `capacity_mAh` and `extra_payload_kg` (see the file comment). With the range
 // constraint on, the cruise is at `cruise_speed_m_s` when given (the leaf NLP's variable), else
@@ -346,8 +351,7 @@ FlightPoint<S> flight_point(const FlightLeaf& leaf, const S& capacity_mAh, const
     if (cruise_speed_m_s) {
       speed = *cruise_speed_m_s;
     } else {
-      const double cap_ah = value_of(capacity_mAh) * 1e-3;
-      const auto c = cruise_range(leaf, value_of(m), cap_ah > 0 ? leaf.range_needed_m / cap_ah : kUnlimited);
+      const auto c = cruise_to_limit(leaf, value_of(m), value_of(capacity_mAh));
       if (!c.ok) {
         out.why = c.why;
         return out;
