@@ -99,6 +99,11 @@ DroneDesign CatalogSizer::to_design(const bnb::Problem& pb, const bnb::DesignPoi
   d.price_usd = check.cost_usd;
   d.price_notes = rec.price_notes;
   d.models = check.models;
+  if (check.cruise) {
+    d.range_km = check.range_km;
+    d.best_range_speed_m_s = check.cruise_speed_m_s;
+    d.range_headwind_m_s = check.cruise_headwind_m_s;
+  }
   return d;
 }
 

@@ -51,6 +51,9 @@ struct DroneDesign {
   double price_usd = 0;         // the price model: catalogue prices where known, [prices] rules else
   std::vector<std::string> price_notes;  // which parts are priced by estimate
   std::string models;           // the propulsion and battery models it was flown with
+  // With [design.constraints] min_range_km on: its range at its best-range speed into the headwind.
+  std::optional<double> range_km;
+  double best_range_speed_m_s = 0, range_headwind_m_s = 0;
   // Where it came from (for curves): CatalogSizer leaf, or FixedMassSizer case index.
   std::optional<bnb::DesignPoint> point;
   int case_index = -1;

@@ -141,32 +141,38 @@ const char* sizer_objective_text(DesignObjective o) {
 }
 
 json drone_json(const DroneDesign& d) {
-  return json{{"label", d.label},
-              {"models", d.models},
-              {"motor", d.motor},
-              {"propeller", d.propeller},
-              {"diameter_in", d.diameter_in},
-              {"pitch_in", d.pitch_in},
-              {"esc", d.esc},
-              {"battery", d.battery},
-              {"cells", d.cells},
-              {"capacity_mAh", d.capacity_mAh},
-              {"battery_g", d.battery_g},
-              {"rotors", d.rotors},
-              {"mass_without_payload_g", d.mass_without_payload_g},
-              {"payload_g", d.payload_g},
-              {"auw_g", d.auw_g},
-              {"flight_time_min", d.flight_time_min},
-              {"hover_power_w", d.hover_power_w},
-              {"hover_current_a", d.hover_current_a},
-              {"motor_current_a", d.motor_current_a},
-              {"rpm", d.rpm},
-              {"torque_nm", d.torque_nm},
-              {"hover_thrust_g", d.hover_thrust_g},
-              {"max_thrust_g", d.max_thrust_g > 0 ? json(d.max_thrust_g) : json(nullptr)},
-              {"hover_thrust_share", d.max_thrust_g > 0 ? json(d.hover_thrust_g / d.max_thrust_g) : json(nullptr)},
-              {"price_usd", d.price_usd},
-              {"price_notes", d.price_notes}};
+  json j{{"label", d.label},
+         {"models", d.models},
+         {"motor", d.motor},
+         {"propeller", d.propeller},
+         {"diameter_in", d.diameter_in},
+         {"pitch_in", d.pitch_in},
+         {"esc", d.esc},
+         {"battery", d.battery},
+         {"cells", d.cells},
+         {"capacity_mAh", d.capacity_mAh},
+         {"battery_g", d.battery_g},
+         {"rotors", d.rotors},
+         {"mass_without_payload_g", d.mass_without_payload_g},
+         {"payload_g", d.payload_g},
+         {"auw_g", d.auw_g},
+         {"flight_time_min", d.flight_time_min},
+         {"hover_power_w", d.hover_power_w},
+         {"hover_current_a", d.hover_current_a},
+         {"motor_current_a", d.motor_current_a},
+         {"rpm", d.rpm},
+         {"torque_nm", d.torque_nm},
+         {"hover_thrust_g", d.hover_thrust_g},
+         {"max_thrust_g", d.max_thrust_g > 0 ? json(d.max_thrust_g) : json(nullptr)},
+         {"hover_thrust_share", d.max_thrust_g > 0 ? json(d.hover_thrust_g / d.max_thrust_g) : json(nullptr)},
+         {"price_usd", d.price_usd},
+         {"price_notes", d.price_notes}};
+  if (d.range_km) {
+    j["range_km"] = *d.range_km;
+    j["best_range_speed_m_s"] = d.best_range_speed_m_s;
+    j["range_headwind_m_s"] = d.range_headwind_m_s;
+  }
+  return j;
 }
 
 json stations_json(const PathResult& r) {
@@ -332,6 +338,10 @@ std::string coupled_summary(const CoupledReport& r) {
                                 r.spec.takeoff_margin_min, r.spec.flight_time_step_min));
   row("hover power", fmt::format("{:.0f} W, {:.1f} A from the battery, {:.0f} rpm, {:.2f} N m", d.hover_power_w,
                                  d.hover_current_a, d.rpm, d.torque_nm));
+  if (d.range_km) {
+    row("range", fmt::format("{:.2f} km at {:.2f} m/s airspeed into a {:g} m/s headwind (min_range_km)", *d.range_km,
+                             d.best_range_speed_m_s, d.range_headwind_m_s));
+  }
   row("price", fmt::format("about {:.0f} USD", d.price_usd));
   for (const auto& n : d.price_notes) s += fmt::format("  {:<24}  {}\n", "", n);
   const WaterFigures water = water_figures(p);

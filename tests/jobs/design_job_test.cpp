@@ -213,6 +213,35 @@ TEST(DesignJob, TheRangeAndItsCruiseSpeedAreShown) {
   EXPECT_LT(rc.summary.objective, r.summary.objective);
 }
 
+// In the coupled job the range constraint reaches each designed drone, and the report shows
+// the range it flies (the NSTTF plant with a 15 km range at up to 12 m/s).
+TEST(DesignJob, TheCoupledJobsDronesShowTheirRange) {
+  auto r = run_coupled(kSource + "/formulations/plants/nsttf.toml",
+                       {{"design.constraints.min_range_km", "15"},
+                        {"design.flight.cruise_speed_max_m_s", "12"},
+                        {"design.flight.frontal_area_m2", "0.3"},
+                        {"design.flight.drag_coefficient", "0.9"}},
+                       CoupledJobOptions{});
+  ASSERT_TRUE(r) << r.error().to_string();
+  ASSERT_EQ(r->status, CoupledStatus::kDesign) << r->message;
+  const auto j = r->to_json();
+  for (const auto* drone : {&j["loop"]["drone"], &j["joint"]["best"]["drone"]}) {
+    ASSERT_TRUE(drone->contains("range_km")) << drone->dump();
+    EXPECT_GE((*drone)["range_km"].get<double>(), 15 * (1 - 1e-9));
+    EXPECT_GT((*drone)["best_range_speed_m_s"].get<double>(), 0);
+    EXPECT_LE((*drone)["best_range_speed_m_s"].get<double>(), 12);
+  }
+  const std::string table = r->to_table();
+  EXPECT_NE(table.find(fmt::format("  range                   {:.2f} km at",
+                                   j["loop"]["drone"]["range_km"].get<double>())),
+            std::string::npos)
+      << table;
+  // Without the constraint no drone carries a range.
+  auto plain = run_coupled(kSource + "/formulations/plants/nsttf.toml", {}, CoupledJobOptions{});
+  ASSERT_TRUE(plain);
+  EXPECT_FALSE(plain->to_json()["loop"]["drone"].contains("range_km"));
+}
+
 TEST(DesignJob, TheOtherJobsRunFromTheLibrary) {
   // The coupled job, the sweep and the flight path, with no command line.
   auto coupled = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml", {}, CoupledJobOptions{});
