@@ -214,9 +214,10 @@ TEST(DesignJob, TheRangeAndItsCruiseSpeedAreShown) {
 }
 
 // In the coupled job the range constraint reaches each designed drone, and the report shows
-// the range it flies (the NSTTF plant with a 15 km range at up to 12 m/s).
+// the range it flies (the shipped main job with a 15 km range at up to 12 m/s; the plants'
+// layouts are read from ../shared, which a clean clone does not have).
 TEST(DesignJob, TheCoupledJobsDronesShowTheirRange) {
-  auto r = run_coupled(kSource + "/formulations/plants/nsttf.toml",
+  auto r = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml",
                        {{"design.constraints.min_range_km", "15"},
                         {"design.flight.cruise_speed_max_m_s", "12"},
                         {"design.flight.frontal_area_m2", "0.3"},
@@ -237,7 +238,7 @@ TEST(DesignJob, TheCoupledJobsDronesShowTheirRange) {
             std::string::npos)
       << table;
   // Without the constraint no drone carries a range.
-  auto plain = run_coupled(kSource + "/formulations/plants/nsttf.toml", {}, CoupledJobOptions{});
+  auto plain = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml", {}, CoupledJobOptions{});
   ASSERT_TRUE(plain);
   EXPECT_FALSE(plain->to_json()["loop"]["drone"].contains("range_km"));
 }
