@@ -15,6 +15,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;     // a solver or I/O failure (a file not read or written)
 inline constexpr int kExitBadInput = 2;    // a file, option or value was refused
 inline constexpr int kExitInfeasible = 3;  // the problem has no solution
+inline constexpr int kExitPartial = 4;     // a result stopped before its end (time, node or point limit)
 
 // Adds a subcommand to `app` and returns the function that runs it after parsing. The runner
 // returns an exit status; a HeliodroneError it throws is printed and mapped to a status.

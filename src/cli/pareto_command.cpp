@@ -149,6 +149,11 @@ int run_pareto_command(ParetoArgs args) {
       for (const auto& w : written) std::cout << "  " << w << "\n";
     }
   }
+  if (r->partial()) {
+    std::cerr << "heliodrone: partial front: stopped by the " << r->design.partial.stopped_by << " (missing "
+              << r->design.partial.missing << ")\n";
+    return kExitPartial;
+  }
   return kExitOk;
 }
 

@@ -38,7 +38,7 @@ std::string value_text(ParetoObjective o, double v) {
 int ParetoJobResult::exit_status() const {
   if (!call.ok) return 2;
   switch (status()) {
-    case pareto::FrontStatus::kFront: return 0;
+    case pareto::FrontStatus::kFront: return partial() ? 4 : 0;
     case pareto::FrontStatus::kInfeasible: return 3;
     case pareto::FrontStatus::kFailed: return 1;
   }
@@ -53,8 +53,9 @@ json ParetoJobResult::to_json() const {
     out["message"] = call.message;
     return out;
   }
-  out["status"] = pareto::to_string(status());
+  out["status"] = partial() ? "partial" : pareto::to_string(status());
   out["message"] = coupled ? coupled_front.message : design.message;
+  if (partial()) out["partial"] = {{"stopped_by", design.partial.stopped_by}, {"missing", design.partial.missing}};
   json over = json::object();
   for (const auto& o : overrides) over[o.path] = o.value;
   out["formulation"] = {{"name", name}, {"file", file}, {"overrides", over}};
@@ -90,6 +91,11 @@ json ParetoJobResult::to_json() const {
     out["knee"] = f.knee >= 0 ? json(f.knee) : json(nullptr);
     out["combinations"] = f.combinations;
     out["continuous"] = f.continuous;
+    out["finite"] = f.finite;
+    out["listing"] = {{"found", f.listing.found},
+                      {"listed", f.listing.listed},
+                      {"complete", f.stats.complete},
+                      {"largest_gap", pareto::values_json(objectives, f.listing.largest_gap)}};
     out["ends"] = pareto::ends_json(f.ends);
     out["infeasible_constraints"] = f.infeasible_constraints;
     out["notes"] = f.notes;
@@ -98,7 +104,8 @@ json ParetoJobResult::to_json() const {
                     {"leaf_solves", s.leaf_solves}, {"node_solves", s.node_solves},
                     {"leaf_curve_solves", s.leaf_curve_solves},
                     {"evaluations", s.evaluations()}, {"seconds", s.seconds},
-                    {"converged", s.converged},     {"largest_gap_share", s.largest_gap_share},
+                    {"converged", s.converged},     {"complete", s.complete},
+                    {"largest_gap_share", s.largest_gap_share},
                     {"stopped_by", s.stopped_by}};
   } else {
     const auto& f = coupled_front;
@@ -145,9 +152,18 @@ std::string ParetoJobResult::to_table() const {
   const auto st = status();
   const std::size_t n = coupled ? coupled_front.points.size() : design.points.size();
   const int combos = coupled ? coupled_front.combinations : design.combinations;
-  o += fmt::format("{}: Pareto front of {} -> {}", name, names, pareto::to_string(st));
-  if (st == pareto::FrontStatus::kFront) o += fmt::format(", {} points, {} {}", n, combos, coupled ? "drones" : "combinations");
+  o += fmt::format("{}: Pareto front of {} -> {}", name, names, partial() ? "PARTIAL front" : pareto::to_string(st));
+  if (st == pareto::FrontStatus::kFront) {
+    o += fmt::format(", {} points", n);
+    if (!coupled && design.listing.listed < design.listing.found) o += fmt::format(" listed of {}", design.listing.found);
+    o += fmt::format(", {} {}", combos, coupled ? "drones" : "combinations");
+  }
   o += "\n";
+  if (partial()) {
+    o += fmt::format("  PARTIAL        stopped by the {}: missing {}; the points listed are optimal, but the front "
+                     "is not complete (exit status 4)\n",
+                     design.partial.stopped_by, design.partial.missing);
+  }
   if (!catalog_dir.empty()) o += fmt::format("  catalogue      {} ({})\n", catalog_dir, catalog_source);
   if (st != pareto::FrontStatus::kFront) {
     o += "  " + (coupled ? coupled_front.message : design.message) + "\n";
@@ -227,8 +243,9 @@ std::string ParetoJobResult::to_table() const {
     const auto& s = design.stats;
     o += fmt::format("  search         {} branch-and-bound solves ({} nodes, {} evaluations), {:.3f} s, {}\n", s.solves,
                      s.nodes, s.evaluations(), s.seconds,
-                     s.converged ? fmt::format("converged (largest open gap {:.2g} of the hypervolume)", s.largest_gap_share)
-                                 : "stopped by " + s.stopped_by);
+                     s.complete    ? std::string("complete (every point of the finite front found)")
+                     : s.converged ? fmt::format("converged (largest open gap {:.2g} of the hypervolume)", s.largest_gap_share)
+                                   : "stopped by " + s.stopped_by);
   } else {
     const auto& f = coupled_front;
     o += fmt::format("  search         {} grid points ({} feasible), {} path runs, {} drone solves, {:.2f} s\n", f.evaluated,

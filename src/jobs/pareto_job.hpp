@@ -47,7 +47,9 @@ struct ParetoJobResult {
   pareto::CoupledFront coupled_front;      // when coupled
 
   pareto::FrontStatus status() const { return coupled ? coupled_front.status : design.status; }
-  // 0 a front, 2 a call error, 3 infeasible, 1 failed.
+  // A design front whose search was stopped early (time limit, caller, solver limit).
+  bool partial() const { return !coupled && design.status == pareto::FrontStatus::kFront && design.partial.partial; }
+  // 0 a front, 4 a partial front, 2 a call error, 3 infeasible, 1 failed.
   int exit_status() const;
   nlohmann::ordered_json to_json() const;
   std::string to_table() const;

@@ -77,6 +77,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A finite front's search stops here (the time limit usually comes first); what it found is
+// then said to be incomplete.
+constexpr int kFinitePointCap = 100000;
 
 struct Pt {
   bnb::DesignPoint point;
@@ -171,6 +174,9 @@ class Engine {
     }
     scale_.assign(m_, 0.0);
     continuous_ = !(formulation_.capacity_step_mAh > 0);
+    // Stepped capacities make the front a finite set of points, unless payload is an objective
+    // (its extra payload is continuous at every capacity).
+    finite_ = !continuous_ && std::find(obj_.begin(), obj_.end(), ParetoObjective::kPayload) == obj_.end();
     if (!pb.closed_form()) {
       // The leaf curves are solved as the branch-and-bound solves its leaves (same local NLP and
       // certified gap), so a curve and the front points on it agree.
@@ -443,6 +449,9 @@ class Engine {
   Vec good_end_;                        // min-form
   Vec scale_, lo_;                      // ranges of the extremes (min-form)
   bool continuous_ = true;
+  bool finite_ = false;                 // a finite front: searched to the end whatever the tolerance
+  long limited_gaps_ = 0;               // 2-D gaps whose solve hit a limit
+  bool switches_out_of_time_ = false;   // switches_2d stopped by the time limit
   std::vector<Pt> pool_;
   std::vector<std::string> infeasible_;
   std::string limit_message_;
@@ -532,11 +541,14 @@ void Engine::sweep_2d(DesignFront&) {
       }
     }
     stats_.largest_gap_share = best / hv;
-    if (gap < 0 || best < opt_.hv_tolerance * hv) {
+    // A finite front is searched until every gap is closed: a tolerance on the hypervolume would
+    // drop points that exist (the points limit only thins what is listed, in finish()).
+    if (gap < 0 || (!finite_ && best < opt_.hv_tolerance * hv)) {
       stats_.converged = true;
+      stats_.complete = finite_ && limited_gaps_ == 0;
       return;
     }
-    if (static_cast<int>(front.size()) >= opt_.max_points) {
+    if (static_cast<int>(front.size()) >= (finite_ ? kFinitePointCap : opt_.max_points)) {
       stats_.stopped_by = "points";
       return;
     }
@@ -574,7 +586,10 @@ void Engine::sweep_2d(DesignFront&) {
           (closure ? limited : mid_tried).insert({li, ri});
         }
         break;
-      case Outcome::kLimit: limited.insert({li, ri}); break;
+      case Outcome::kLimit:
+        limited.insert({li, ri});
+        ++limited_gaps_;
+        break;
     }
   }
 }
@@ -582,7 +597,11 @@ void Engine::sweep_2d(DesignFront&) {
 void Engine::switches_2d(DesignFront&) {
   prepare_leaf_solves();
   std::set<std::pair<int, int>> done;
-  for (int round = 0; round < 200 && !out_of_time(); ++round) {
+  for (int round = 0; round < 200; ++round) {
+    if (out_of_time()) {
+      switches_out_of_time_ = true;
+      break;
+    }
     // Neighbours on the front finish() returns: a member another dominates (a solve within the
     // branch-and-bound's or a leaf's certified gap) would key a switch to a point left out there.
     auto front = nondominated_members();
@@ -766,11 +785,13 @@ void Engine::sweep_3d_regions(DesignFront&) {
       }
     }
     stats_.largest_gap_share = pick == open.size() ? 0 : best / hv;
-    if (pick == open.size() || best < opt_.hv_tolerance * hv) {
+    // As in 2-D, a finite front closes every region (regions are empty or cut by a point).
+    if (pick == open.size() || (!finite_ && best < opt_.hv_tolerance * hv)) {
       stats_.converged = true;
+      stats_.complete = finite_ && unresolved_regions_ == 0;
       return;
     }
-    if (static_cast<int>(front.size()) >= opt_.max_points) {
+    if (static_cast<int>(front.size()) >= (finite_ ? kFinitePointCap : opt_.max_points)) {
       stats_.stopped_by = "points";
       return;
     }
@@ -937,27 +958,15 @@ void Engine::finish(DesignFront& out) {
   for (int i : keep) sorted.emplace_back(user_values(pool_[static_cast<std::size_t>(i)].y), i);
   std::sort(sorted.begin(), sorted.end());
   for (std::size_t k = 0; k < sorted.size(); ++k) keep[k] = sorted[k].second;
-  std::map<int, int> position;
   std::set<bnb::Leaf> leaves;
-  for (auto& [values, i] : sorted) {
-    const Pt& p = pool_[static_cast<std::size_t>(i)];
-    FrontPoint fp;
-    fp.values = std::move(values);
-    fp.design = p.record;
-    fp.status = p.status;
-    fp.gap = p.gap;
-    fp.reproduce = p.reproduce;
-    position[i] = static_cast<int>(out.points.size());
-    out.points.push_back(std::move(fp));
-    leaves.insert(p.point.leaf);
-  }
+  for (int i : keep) leaves.insert(pool_[static_cast<std::size_t>(i)].point.leaf);
   out.combinations = static_cast<int>(leaves.size());
 
-  // Hypervolume (min-form, user's order).
+  // Hypervolume and knee over every point found (min-form, user's order).
   std::vector<Vec> hv_points;
-  for (const auto& p : out.points) {
+  for (const auto& [values, i] : sorted) {
     Vec y(m_);
-    for (std::size_t u = 0; u < m_; ++u) y[u] = to_min_form(user_[u], p.values[u]);
+    for (std::size_t u = 0; u < m_; ++u) y[u] = to_min_form(user_[u], values[u]);
     hv_points.push_back(y);
   }
   Vec ref;
@@ -969,7 +978,97 @@ void Engine::finish(DesignFront& out) {
   out.hypervolume.value = pagmo_hypervolume(hv_points, ref, &out.hypervolume.by);
   out.hypervolume.ours = hypervolume(hv_points, ref);
   for (std::size_t u = 0; u < m_; ++u) out.hypervolume.reference.push_back(from_min_form(user_[u], ref[u]));
-  out.knee = knee_index(hv_points);
+  const int knee_all = knee_index(hv_points);
+
+  // The points listed: all of them, or for a finite front with more than max_points, a spread
+  // (the knee, each objective's best, the points beside each change of combination, then
+  // farthest-point fill in normalised objective space).
+  std::vector<char> listed(sorted.size(), 1);
+  out.listing.found = static_cast<int>(sorted.size());
+  if (finite_ && static_cast<int>(sorted.size()) > opt_.max_points) {
+    listed.assign(sorted.size(), 0);
+    std::size_t count = 0;
+    auto take = [&](std::size_t k) {
+      if (!listed[k] && static_cast<int>(count) < opt_.max_points) {
+        listed[k] = 1;
+        ++count;
+      }
+    };
+    if (knee_all >= 0) take(static_cast<std::size_t>(knee_all));
+    for (std::size_t u = 0; u < m_; ++u) {
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < hv_points.size(); ++k) {
+        if (hv_points[k][u] < hv_points[best][u]) best = k;
+      }
+      take(best);
+    }
+    for (std::size_t k = 0; k + 1 < sorted.size(); ++k) {
+      const auto& la = pool_[static_cast<std::size_t>(sorted[k].second)].point.leaf;
+      const auto& lb = pool_[static_cast<std::size_t>(sorted[k + 1].second)].point.leaf;
+      if (!(la == lb)) {
+        take(k);
+        take(k + 1);
+      }
+    }
+    Vec lo(m_, kInf), hi(m_, -kInf);
+    for (const auto& y : hv_points) {
+      for (std::size_t u = 0; u < m_; ++u) {
+        lo[u] = std::min(lo[u], y[u]);
+        hi[u] = std::max(hi[u], y[u]);
+      }
+    }
+    auto dist2 = [&](std::size_t a, std::size_t b) {
+      double d = 0;
+      for (std::size_t u = 0; u < m_; ++u) {
+        const double w = hi[u] > lo[u] ? (hv_points[a][u] - hv_points[b][u]) / (hi[u] - lo[u]) : 0.0;
+        d += w * w;
+      }
+      return d;
+    };
+    std::vector<double> nearest(sorted.size(), kInf);
+    auto update = [&]() {
+      for (std::size_t k = 0; k < sorted.size(); ++k) {
+        if (listed[k]) continue;
+        nearest[k] = kInf;
+        for (std::size_t q = 0; q < sorted.size(); ++q) {
+          if (listed[q]) nearest[k] = std::min(nearest[k], dist2(k, q));
+        }
+      }
+    };
+    update();
+    while (static_cast<int>(count) < opt_.max_points) {
+      std::size_t far = sorted.size();
+      for (std::size_t k = 0; k < sorted.size(); ++k) {
+        if (!listed[k] && (far == sorted.size() || nearest[k] > nearest[far])) far = k;
+      }
+      if (far == sorted.size()) break;
+      take(far);
+      for (std::size_t k = 0; k < sorted.size(); ++k) {
+        if (!listed[k]) nearest[k] = std::min(nearest[k], dist2(k, far));
+      }
+    }
+  }
+  out.knee = -1;
+  for (std::size_t k = 0; k < sorted.size(); ++k) {
+    if (!listed[k]) continue;
+    const Pt& p = pool_[static_cast<std::size_t>(sorted[k].second)];
+    if (static_cast<int>(k) == knee_all) out.knee = static_cast<int>(out.points.size());
+    FrontPoint fp;
+    fp.values = sorted[k].first;
+    fp.design = p.record;
+    fp.status = p.status;
+    fp.gap = p.gap;
+    fp.reproduce = p.reproduce;
+    out.points.push_back(std::move(fp));
+  }
+  out.listing.listed = static_cast<int>(out.points.size());
+  out.listing.largest_gap.assign(m_, 0.0);
+  for (std::size_t u = 0; u < m_; ++u) {
+    std::vector<double> v;
+    for (const auto& p : out.points) v.push_back(p.values[u]);
+    std::sort(v.begin(), v.end());
+    for (std::size_t k = 0; k + 1 < v.size(); ++k) out.listing.largest_gap[u] = std::max(out.listing.largest_gap[u], v[k + 1] - v[k]);
+  }
 
   // Segments (2-D): runs of one combination along the epsilon objective.
   if (m_ == 2 && !keep.empty()) {
@@ -1111,9 +1210,40 @@ void Engine::finish(DesignFront& out) {
   if (unresolved_regions_ > 0) {
     out.notes.push_back(fmt::format("{} search regions were left unresolved: their solves hit a limit", unresolved_regions_));
   }
-  if (stats_.stopped_by == "points") {
+  out.finite = finite_;
+  if (stats_.stopped_by == "points" && !finite_) {
     out.notes.push_back(fmt::format("stopped at {} points with a gap of {:.2g} of the hypervolume still open (raise --points)",
                                     opt_.max_points, stats_.largest_gap_share));
+  }
+  if (out.listing.listed < out.listing.found) {
+    std::string gaps;
+    for (std::size_t u = 0; u < m_; ++u) {
+      const auto& d = pareto_objective_def(user_[u]);
+      gaps += fmt::format("{}{} {:.6g} {}", u ? ", " : "", d.name, out.listing.largest_gap[u], d.unit);
+    }
+    out.notes.push_back(fmt::format("{} of the {} points of the front are listed (--points {}); the largest gaps between "
+                                    "listed neighbours: {}",
+                                    out.listing.listed, out.listing.found, opt_.max_points, gaps));
+  }
+  // Partial: the search ended before its own end, so points may be missing.
+  auto& part = out.partial;
+  if (stats_.stopped_by == "time" || stats_.stopped_by == "progress" || (finite_ && stats_.stopped_by == "points") ||
+      limited_gaps_ > 0 || unresolved_regions_ > 0 || switches_out_of_time_) {
+    part.partial = true;
+    part.stopped_by = stats_.stopped_by == "time" || switches_out_of_time_ ? "time limit"
+                      : stats_.stopped_by == "progress"                     ? "stopped by the caller"
+                      : stats_.stopped_by == "points"                       ? "point cap"
+                                                                            : "solver limit";
+    std::vector<std::string> what;
+    if (stats_.stopped_by == "time" || stats_.stopped_by == "progress" || stats_.stopped_by == "points") {
+      what.push_back(finite_ ? "the gaps between points not yet closed (points may exist there)"
+                             : fmt::format("open gaps holding {:.2g} of the hypervolume", stats_.largest_gap_share));
+    }
+    if (limited_gaps_ > 0) what.push_back(fmt::format("{} gaps whose solves hit a limit", limited_gaps_));
+    if (unresolved_regions_ > 0) what.push_back(fmt::format("{} search regions whose solves hit a limit", unresolved_regions_));
+    if (switches_out_of_time_) what.push_back("switch points not all located");
+    for (const auto& w : what) part.missing += (part.missing.empty() ? "" : "; ") + w;
+    stats_.complete = false;
   }
   stats_.seconds = elapsed();
   out.stats = stats_;

@@ -75,8 +75,11 @@ struct FrontProgress {
 };
 
 struct FrontOptions {
-  int max_points = 60;               // sampled points (plus two beside each switch point)
-  double hv_tolerance = 1e-3;        // stop when the largest open gap is below this share of the hypervolume
+  // Continuous stretches: sampled points (plus two beside each switch point). A finite front
+  // (stepped capacities, no payload objective) is always searched to the end; when it has more
+  // points than this, this many are listed and the rest are counted (DesignFront::listing).
+  int max_points = 60;
+  double hv_tolerance = 1e-3;        // continuous fronts: stop when the largest open gap is below this share of the hypervolume
   double switch_tolerance = 1e-6;    // switch points to this share of the epsilon objective's range
   std::string nlp = "none";          // node NLP of the branch-and-bound (none: exact bracketing)
   double time_limit_s = 600;
@@ -138,9 +141,28 @@ struct FrontStats {
   long solves = 0, nodes = 0, leaf_solves = 0, node_solves = 0, leaf_curve_solves = 0;
   double seconds = 0;
   bool converged = false;          // every gap below the tolerance or closed (not stopped by a limit)
+  bool complete = false;           // a finite front searched to the end: every non-dominated point found
   double largest_gap_share = 0;    // the largest open gap over the hypervolume at the end
   std::string stopped_by;          // "", "points", "time", "progress"
   long evaluations() const { return leaf_solves + node_solves + leaf_curve_solves; }
+};
+
+// A finite front with more points than FrontOptions::max_points lists that many (the extremes,
+// the points beside each change of combination, then the points farthest from those listed).
+struct FrontListing {
+  int found = 0;    // non-dominated points found (all of them when the front is complete)
+  int listed = 0;   // in DesignFront::points
+  // Per objective (user's order, native units): the largest difference between neighbours
+  // along that objective among the listed points (what the listing leaves unseen).
+  std::vector<double> largest_gap;
+};
+
+// A front stopped before its search ended (time limit, progress callback, a solve's limit):
+// the points are optimal, but points may be missing between them.
+struct FrontPartial {
+  bool partial = false;
+  std::string stopped_by;  // "time limit", "stopped by the caller", "solver limit"
+  std::string missing;     // what is left unsearched, in words
 };
 
 struct DesignFront {
@@ -156,6 +178,9 @@ struct DesignFront {
   int knee = -1;                            // index into points, -1 none
   int combinations = 0;                     // distinct catalogue choices on the front
   bool continuous = true;                   // capacity continuous (no step)
+  bool finite = false;                      // a finite set of points (stepped capacities, no payload objective)
+  FrontListing listing;
+  FrontPartial partial;
   std::vector<std::string> notes;
   std::vector<std::string> infeasible_constraints;  // when infeasible
   FrontStats stats;

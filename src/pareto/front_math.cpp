@@ -203,33 +203,59 @@ int knee_index(const std::vector<Vec>& points) {
     }
     ext.push_back(s[best]);
   }
-  // Hyperplane n . x = c through the extremes; the ideal (origin) side has n . x < c.
-  Vec n(m);
-  if (m == 2) {
-    n = {ext[1][1] - ext[0][1], ext[0][0] - ext[1][0]};
-  } else {
-    const Vec u{ext[1][0] - ext[0][0], ext[1][1] - ext[0][1], ext[1][2] - ext[0][2]};
-    const Vec v{ext[2][0] - ext[0][0], ext[2][1] - ext[0][1], ext[2][2] - ext[0][2]};
-    n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  // The hyperplane through the extremes whose normal is nearest the ideal's direction (1, ..., 1):
+  // the ones vector less its projection on the extremes' differences (Gram-Schmidt). With m
+  // distinct extremes that is the plane through them; when extremes coincide (two objectives
+  // optimal at one design) it is the plane through the distinct ones that faces the ideal most.
+  std::vector<Vec> basis;
+  for (std::size_t i = 1; i < m; ++i) {
+    Vec d(m);
+    for (std::size_t k = 0; k < m; ++k) d[k] = ext[i][k] - ext[0][k];
+    for (const auto& b : basis) {
+      double dot = 0;
+      for (std::size_t k = 0; k < m; ++k) dot += d[k] * b[k];
+      for (std::size_t k = 0; k < m; ++k) d[k] -= dot * b[k];
+    }
+    double len = 0;
+    for (double x : d) len += x * x;
+    len = std::sqrt(len);
+    if (len < 1e-9) continue;  // a repeated extreme
+    for (double& x : d) x /= len;
+    basis.push_back(d);
+  }
+  Vec n(m, 1.0);
+  for (const auto& b : basis) {
+    double dot = 0;
+    for (std::size_t k = 0; k < m; ++k) dot += n[k] * b[k];
+    for (std::size_t k = 0; k < m; ++k) n[k] -= dot * b[k];
   }
   double norm = 0;
   for (double x : n) norm += x * x;
   norm = std::sqrt(norm);
-  if (!(norm > 1e-12)) return -1;
-  double c = 0;
-  for (std::size_t i = 0; i < m; ++i) c += n[i] * ext[0][i];
-  if (c < 0) {  // orient so that the origin lies on the negative side
-    for (double& x : n) x = -x;
-    c = -c;
-  }
   int best = -1;
-  double best_d = 1e-9;
+  if (norm > 1e-9) {
+    // n . ones = |n|^2 > 0, so the ideal (origin) side is n . x < c.
+    double c = 0;
+    for (std::size_t i = 0; i < m; ++i) c += n[i] * ext[0][i];
+    double best_d = 1e-9;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      double d = c;
+      for (std::size_t i = 0; i < m; ++i) d -= n[i] * s[k][i];
+      d /= norm;  // > 0: on the ideal's side
+      if (d > best_d) {
+        best_d = d;
+        best = static_cast<int>(k);
+      }
+    }
+  }
+  if (best >= 0) return best;
+  // No point beyond the plane (a concave front) or no plane: the point nearest the normalised ideal.
+  double best_r = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < s.size(); ++k) {
-    double d = c;
-    for (std::size_t i = 0; i < m; ++i) d -= n[i] * s[k][i];
-    d /= norm;  // > 0: on the ideal's side
-    if (d > best_d) {
-      best_d = d;
+    double r = 0;
+    for (double x : s[k]) r += x * x;
+    if (r < best_r) {
+      best_r = r;
       best = static_cast<int>(k);
     }
   }

@@ -33,10 +33,11 @@ double pagmo_hypervolume(const std::vector<Vec>& points, const Vec& reference, s
 // 10 % of the objective's range (or 1 % of its size, or 1, when the range is 0).
 Vec default_reference(const std::vector<Vec>& points);
 
-// The knee (Branke et al. 2004; Deb & Gupta 2011): the point farthest from the line (2-D) or
-// plane (3-D) through the extreme points (each the best in one objective), on the side of the
-// ideal point, with every objective scaled to [0, 1] over the points. -1 when no point bulges
-// toward the ideal or there are fewer than three points.
+// The knee (Branke et al. 2004; Deb & Gupta 2011), every objective scaled to [0, 1] over the
+// points: the point farthest beyond the hyperplane through the extreme points (each the best in
+// one objective) on the ideal's side; when extremes coincide, the hyperplane through the distinct
+// ones whose normal is nearest the ideal's direction; when no point lies beyond it (a concave
+// front), the point nearest the normalised ideal. -1 only with fewer than three points.
 int knee_index(const std::vector<Vec>& points);
 
 }  // namespace heliodrone::pareto

@@ -432,6 +432,66 @@ TEST_P(DesignFrontGroup, AgreesWithEnumeration) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, DesignFrontGroup, ::testing::Range<std::size_t>(0, (cases().size() + kGroup - 1) / kGroup));
 
+// The default options on finite fronts (stepped capacities, no payload objective, 2 and 3
+// objectives): the front is enumeration's non-dominated set point for point when it has at most
+// --points points; with more, `listing` counts them all and lists --points.
+TEST(DesignFront, DefaultOptionsGiveEveryPointOfAFiniteFront) {
+  using P = ParetoObjective;
+  const std::vector<std::vector<P>> objs = {{P::kMass, P::kFlightTime},
+                                            {P::kFlightTime, P::kCost},
+                                            {P::kEmptyMass, P::kFlightTime},
+                                            {P::kMass, P::kFlightTime, P::kCost},
+                                            {P::kFlightTime, P::kCost, P::kThrustMargin}};
+  int fronts = 0, thinned = 0, three = 0, many = 0;
+  for (std::uint64_t seed = 301; seed <= 340; ++seed) {
+    const auto& o = objs[seed % objs.size()];
+    const RandomInstance inst = small_instance(seed, true, nullptr);
+    auto built = bnb::testing::build_problem(inst);
+    ASSERT_TRUE(built) << built.error().to_string();
+    Problem pb = std::move(*built);
+    for (int points : {60, 8}) {
+      FrontOptions opt;  // the defaults but for --points
+      opt.max_points = points;
+      const DesignFront f = design_front(pb, o, opt);
+      if (f.status != FrontStatus::kFront) continue;
+      const auto brute = enumerate_front(pb, o, 0);
+      const std::size_t m = o.size();
+      const std::string label = fmt::format("seed {} {} objectives, --points {}", seed, m, points);
+      EXPECT_TRUE(f.finite) << label;
+      EXPECT_TRUE(f.stats.complete) << label;
+      EXPECT_FALSE(f.partial.partial) << label;
+      // Enumeration's set, distinct values (two leaves can tie exactly).
+      std::vector<Vec> want;
+      for (const auto& y : brute.y) {
+        if (std::none_of(want.begin(), want.end(), [&](const Vec& w) { return w == y; })) want.push_back(y);
+      }
+      ASSERT_EQ(f.listing.found, static_cast<int>(want.size())) << label;
+      const std::size_t listed = std::min<std::size_t>(want.size(), static_cast<std::size_t>(points));
+      ASSERT_EQ(f.points.size(), listed) << label;
+      EXPECT_EQ(f.listing.listed, static_cast<int>(listed)) << label;
+      for (const auto& p : f.points) {
+        Vec y;
+        for (std::size_t j = 0; j < m; ++j) y.push_back(to_min_form(o[j], p.values[j]));
+        const bool found = std::any_of(want.begin(), want.end(), [&](const Vec& w) {
+          for (std::size_t j = 0; j < m; ++j) {
+            if (std::abs(w[j] - y[j]) > 1e-9 * std::max(1.0, std::abs(w[j]))) return false;
+          }
+          return true;
+        });
+        EXPECT_TRUE(found) << label << ": a listed point is not one of enumeration's";
+      }
+      if (points == 60) ++fronts;
+      if (want.size() > listed) ++thinned;
+      if (m == 3) ++three;
+      if (want.size() > 20) ++many;
+    }
+  }
+  EXPECT_GE(fronts, 20);
+  EXPECT_GE(thinned, 10) << "fronts longer than --points are exercised";
+  EXPECT_GE(three, 10);
+  EXPECT_GE(many, 5);
+}
+
 // One test per model (data+lipo, motor+lipo), so that ctest -j runs them side by side.
 class DesignFrontModels : public ::testing::TestWithParam<int> {};
 

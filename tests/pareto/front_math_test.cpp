@@ -104,12 +104,24 @@ TEST(Front, KneeIsTheBulgeTowardTheIdeal) {
   // A convex front with an obvious elbow at (1, 1) between (0, 10) and (10, 0).
   const std::vector<Vec> pts{{0, 10}, {0.5, 3}, {1, 1}, {3, 0.5}, {10, 0}};
   EXPECT_EQ(knee_index(pts), 2);
-  // On the line through the extremes (or beyond it, away from the ideal): no knee.
-  EXPECT_EQ(knee_index({{0, 10}, {5, 5}, {10, 0}}), -1);
-  EXPECT_EQ(knee_index({{0, 10}, {6, 6}, {10, 0}}), -1);
+  // On the line through the extremes (or beyond it, away from the ideal): the point nearest the
+  // normalised ideal, not an extreme.
+  EXPECT_EQ(knee_index({{0, 10}, {5, 5}, {10, 0}}), 1);
+  EXPECT_EQ(knee_index({{0, 10}, {6, 6}, {10, 0}}), 1);
+  EXPECT_EQ(knee_index({{0, 10}, {8, 5}, {6, 7}, {10, 0}}), 2);  // 0.36 + 0.49 < 0.64 + 0.25
   EXPECT_EQ(knee_index({{0, 1}, {1, 0}}), -1);
   // 3-D: extremes on the plane x + y + z = 2; the point farthest toward the ideal is the knee.
   EXPECT_EQ(knee_index({{0, 1, 1}, {1, 0, 1}, {1, 1, 0}, {0.6, 0.6, 0.6}, {0.4, 0.5, 0.4}}), 4);
+}
+
+TEST(Front, KneeWhenTwoExtremesCoincide) {
+  // Objectives 0 and 1 are best at one design (0, 0, 1); objective 2 at (1, 1, 0). The plane
+  // through that line facing the ideal is x + y + 2z = 2 (normal (1, 1, 2) less its share along
+  // (1, 1, -1)); (0.3, 0.3, 0.3) lies (2 - 1.2) / sqrt(6) = 0.33 beyond it, (0.5, 0.6, 0.4) 0.04.
+  const std::vector<Vec> pts{{0, 0, 1}, {1, 1, 0}, {0.5, 0.6, 0.4}, {0.3, 0.3, 0.3}};
+  EXPECT_EQ(knee_index(pts), 3);
+  // The same with the two coinciding extremes listed twice.
+  EXPECT_EQ(knee_index({{0, 0, 1}, {0, 0, 1}, {1, 1, 0}, {0.3, 0.3, 0.3}, {0.5, 0.6, 0.4}}), 3);
 }
 
 TEST(Front, DefaultReferenceIsTenPercentBeyondTheWorst) {
