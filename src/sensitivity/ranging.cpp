@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "core/error.hpp"
 
@@ -52,7 +53,11 @@ Probe Ranger::probe(const std::string& path, double value) {
   if (last_other_) o.incumbents.push_back(*last_other_);
   if (own.feasible) {
     out.chosen_objective = own.objective;
-    o.cutoff = own.objective;  // only a strictly better design unseats the chosen one
+    // Only a strictly better design unseats the chosen one: better by more than rounding (1e-12
+    // relative), so that two designs equal to the last bit (a device count that changes nothing,
+    // say) do not end the range.
+    const double slack = 1e-12 * std::max(std::abs(own.objective), 1.0);
+    o.cutoff = own.objective + (is_maximised(work_.setup().objective) ? slack : -slack);
   }
   const bnb::Summary s = bnb::solve(work_, o);
   ++solves_;
@@ -104,7 +109,80 @@ bool Ranger::holds_against(const std::string& path, double value, const std::opt
   const bnb::RelaxedSolution other = work_.solve_leaf(*challenger);
   if (!other.feasible) return true;
   const auto objective = work_.setup().objective;
-  return to_score(objective, own.objective) >= to_score(objective, other.objective);  // ties keep the chosen
+  // Ties (to rounding, as in probe()) keep the chosen.
+  return to_score(objective, own.objective) >=
+         to_score(objective, other.objective) - 1e-12 * std::max(std::abs(own.objective), 1.0);
+}
+
+double Ranger::own_capacity(const std::string& path, double value) {
+  DesignParameters params = base_;
+  if (!set_parameter(params, path, value).empty() || !validate(params).empty()) return kNaN;
+  if (!work_.set_parameters(params)) return kNaN;
+  ++leaf_solves_;
+  const bnb::RelaxedSolution own = work_.solve_leaf(optimum_.leaf);
+  return own.feasible ? own.capacity_mAh : kNaN;
+}
+
+Ranger::Walk Ranger::walk(const std::string& path, double from, int dir, double edge, double first_step, double tol,
+                          bool stop_when_chosen_wins) {
+  Walk w;
+  w.last = from;
+  const bool stepped = base_.capacity_step_mAh > 0;
+  auto same_cap = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  // True when the probe at x ends the walk.
+  auto stops = [&](double x) {
+    Probe pr = probe(path, x);
+    const bool wins = pr.valid && pr.same;
+    if (wins != stop_when_chosen_wins) {
+      w.last = x;
+      return false;
+    }
+    w.hit = true;
+    w.at = x;
+    w.probe = std::move(pr);
+    return true;
+  };
+  double cap_last = stepped ? own_capacity(path, from) : kNaN;
+  double step = first_step;
+  while (true) {
+    double t = from + dir * step;
+    const bool at_edge = dir * (t - edge) >= 0;
+    if (at_edge) t = edge;
+    if (stepped) {
+      // The chosen design's capacity steps between w.last and t: each step is located to tol by
+      // bisection on its own leaf solve (its capacity is monotone in the parameter), and the
+      // branch-and-bound is asked on both sides of it.
+      const double cap_t = own_capacity(path, t);
+      if (!same_cap(cap_last, cap_t)) {
+        std::vector<std::pair<double, double>> events;
+        std::vector<std::tuple<double, double, double, double>> todo{{w.last, cap_last, t, cap_t}};
+        while (!todo.empty()) {
+          auto [a, ca, b, cb] = todo.back();
+          todo.pop_back();
+          if (std::abs(b - a) <= tol) {
+            events.emplace_back(a, b);
+            continue;
+          }
+          const double mid = 0.5 * (a + b);
+          if (mid == a || mid == b) {
+            events.emplace_back(a, b);
+            continue;
+          }
+          const double cm = own_capacity(path, mid);
+          // Far half first onto the stack, so the near half is taken next.
+          if (!same_cap(cm, cb)) todo.emplace_back(mid, cm, b, cb);
+          if (!same_cap(ca, cm)) todo.emplace_back(a, ca, mid, cm);
+        }
+        for (const auto& [a, b] : events) {
+          if (stops(a) || stops(b)) return w;
+        }
+      }
+      cap_last = cap_t;
+    }
+    if (stops(t)) return w;
+    if (at_edge) return w;
+    step *= options_.growth;
+  }
 }
 
 ParameterRange Ranger::range(const std::string& path, double p0, double scale, const Range& allowed) {
@@ -129,24 +207,14 @@ ParameterRange Ranger::range(const std::string& path, double p0, double scale, c
       edge_is_allowed_limit = true;
     }
     double inside = p0;
-    double step = options_.first_step * scale;
     std::optional<double> outside;
     Probe outside_probe;
     if (dir * (edge - p0) > 0) {
-      while (true) {
-        double t = p0 + dir * step;
-        const bool at_edge = dir * (t - edge) >= 0;
-        if (at_edge) t = edge;
-        Probe pr = probe(path, t);
-        if (pr.valid && pr.same) {
-          inside = t;
-          if (at_edge) break;
-          step *= options_.growth;
-          continue;
-        }
-        outside = t;
-        outside_probe = std::move(pr);
-        break;
+      Walk w = walk(path, p0, dir, edge, options_.first_step * scale, tol, false);
+      inside = w.last;
+      if (w.hit) {
+        outside = w.at;
+        outside_probe = std::move(w.probe);
       }
     }
     if (!outside) {
@@ -210,6 +278,12 @@ ParameterRange Ranger::range(const std::string& path, double p0, double scale, c
         end.objective = outside_probe.objective;
         end.chosen_objective = outside_probe.chosen_objective;
         end.design = outside_probe.design;
+        // Past the first exit the chosen design can win again (stepped capacities jump): look
+        // on to the window's edge, as the exit was looked for.
+        if (dir * (edge - far) > 0) {
+          Walk back = walk(path, far, dir, edge, options_.first_step * scale, tol, true);
+          if (back.hit) end.returns_at = back.at;
+        }
       }
     }
     (dir < 0 ? out.low : out.high) = std::move(end);

@@ -15,9 +15,18 @@
 // third design taking over first (it then becomes the one bisected against). So each end found is
 // bracketed and confirmed: L0 wins at `value`, another design (or none: infeasible) at `beyond`,
 // and beyond - value <= tolerance. Ties keep L0 (another design
-// must be strictly better). Limitation, as for any search by steps: a winner that takes over and
-// gives way again within one step of the outward search is not seen; steps start at 1 % of the
-// parameter's scale.
+// must be strictly better).
+// Stepped capacities: L0's optimum jumps where its capacity steps, and the choice can change
+// there and come back. Every step of L0's capacity inside the window is located (bisection on its
+// own leaf solve; its capacity is taken as monotone in the parameter) and probed on both sides,
+// so the first exit on each side is found exactly where designs' objectives keep their order
+// between L0's steps (for the mass and cost objectives: they move in parallel with a payload,
+// mass or flight-time parameter at a fixed capacity; another design's own steps only make it
+// worse in the tightening direction, and in the loosening one it keeps its lead up to L0's next
+// step, which is probed). Past the first exit the walk goes on to say whether L0 wins again
+// (RangeEnd::returns_at). Limitation, as for any search by steps: with continuous capacities a
+// winner that takes over and gives way again within one step of the outward search is not seen;
+// steps start at 1 % of the parameter's scale.
 
 #include <optional>
 #include <string>
@@ -44,6 +53,10 @@ struct RangeEnd {
   // The chosen design's own optimum at `beyond`: NaN when it can no longer meet the constraints
   // there (it is then pushed out, not merely beaten).
   double chosen_objective = 0;
+  // A value past `beyond`, inside the search window, where the chosen design wins again (the
+  // nearest one the walk found), when there is one: with stepped capacities the choice can
+  // leave and come back.
+  std::optional<double> returns_at;
 };
 const char* to_string(RangeEnd::Reason r);
 
@@ -91,6 +104,21 @@ class Ranger {
   // The chosen design is at least as good as `challenger` (none: as nothing) at `value`, by the
   // two leaves' exact solves (infeasible counts as worst).
   bool holds_against(const std::string& path, double value, const std::optional<bnb::Leaf>& challenger);
+
+  // The chosen design's optimal capacity at `value` (NaN when it is infeasible or the value
+  // cannot be set).
+  double own_capacity(const std::string& path, double value);
+  // From `from` outward (dir) to `edge`: steps growing from first_step, and with stepped
+  // capacities a probe on each side of every step of the chosen design's capacity, until a
+  // probe where the chosen design wins (stop_when_chosen_wins) or does not.
+  struct Walk {
+    bool hit = false;
+    double last = 0;  // the last value probed before the hit (or the edge)
+    double at = 0;    // the hit
+    Probe probe;      // at the hit
+  };
+  Walk walk(const std::string& path, double from, int dir, double edge, double first_step, double tol,
+            bool stop_when_chosen_wins);
 
   bnb::Problem work_;
   DesignParameters base_;

@@ -95,7 +95,8 @@ json end_json(const RangeEnd& e) {
           {"design", e.design ? brief(*e.design) : json(nullptr)},
           {"objective", number(e.objective)},
           {"chosen_objective", number(e.chosen_objective)},
-          {"chosen_feasible", std::isfinite(e.chosen_objective)}};
+          {"chosen_feasible", std::isfinite(e.chosen_objective)},
+          {"returns_at", e.returns_at ? json(*e.returns_at) : json(nullptr)}};
 }
 
 std::string bound_name(const nlp::NlpProblem& nlp, const ActiveConstraint& a) {
@@ -619,8 +620,9 @@ std::string SensitivityReport::to_table() const {
     }
     auto side = [&](const RangeEnd& e) {
       if (e.reason == RangeEnd::Reason::kSwitch && e.design) {
-        return fmt::format("{:.6g} (then {}, {:.6g} {}{})", e.value, e.design->label, e.objective, unit,
-                           std::isfinite(e.chosen_objective) ? "" : "; the chosen design fails a constraint there");
+        return fmt::format("{:.6g} (then {}, {:.6g} {}{}{})", e.value, e.design->label, e.objective, unit,
+                           std::isfinite(e.chosen_objective) ? "" : "; the chosen design fails a constraint there",
+                           e.returns_at ? fmt::format("; the choice wins again at {:.6g}", *e.returns_at) : "");
       }
       return fmt::format("{:.6g} ({})", e.value, to_string(e.reason));
     };

@@ -380,7 +380,7 @@ std::string judge(const Case& c, int status, bool timed_out, double seconds, dou
   const int code = WEXITSTATUS(status);
   if (code == 127) return "could not run the program";
   if (code == 86 || code == 87) return "sanitizer report (exit " + std::to_string(code) + ")";
-  if (code > 3) return "exit status " + std::to_string(code) + ", outside 0-3";
+  if (code > 4) return "exit status " + std::to_string(code) + ", outside 0-4";
   for (const char* marker : {"runtime error:", "AddressSanitizer", "LeakSanitizer", "UndefinedBehaviorSanitizer"}) {
     if (err.find(marker) != std::string::npos) return std::string("sanitizer report on stderr: ") + marker;
   }

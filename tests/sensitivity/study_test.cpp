@@ -335,6 +335,81 @@ TEST(SensitivityStudy, EveryRangeEndHoldsAgainstEnumerationInsideAndOutside) {
   EXPECT_GE(switches, 8);
 }
 
+// Stepped capacities: the chosen design's optimum jumps at each capacity step, and another
+// design can win between two of them and give way again. Each range end is the first switch that
+// stepping enumeration through the parameter finds: enumeration keeps the chosen design on a fine
+// grid from the parameter's value to the end, and not at `beyond`; where the report says the
+// choice wins again, enumeration agrees there.
+void expect_ranges_are_first_switches(const bnb::Problem& p, const SensitivityReport& r, const std::string& label,
+                                      int grid, int& ends, int& returns) {
+  bnb::SolverOptions en;
+  en.solver = bnb::SolverKind::kEnumerate;
+  en.nlp = "none";
+  const bnb::Leaf chosen = r.design.point.leaf;
+  auto chosen_optimal = [&](const std::string& path, double v) {
+    bnb::Problem q = p;
+    if (!q.set_parameter(path, v)) return false;
+    const bnb::Summary s = bnb::solve(q, en);
+    const auto own = q.solve_leaf(chosen);
+    if (!own.feasible || !s.best) return false;
+    return to_score(q.setup().objective, own.objective) >= to_score(q.setup().objective, s.objective) -
+                                                               1e-12 * std::abs(own.objective);
+  };
+  for (const auto& ps : r.parameters) {
+    for (const RangeEnd* e : {&ps.range.low, &ps.range.high}) {
+      if (e->reason != RangeEnd::Reason::kSwitch) continue;
+      ++ends;
+      const std::string what = label + " " + ps.name + " end " + std::to_string(e->value);
+      for (int i = 0; i <= grid; ++i) {
+        const double v = ps.value + (e->value - ps.value) * i / grid;
+        ASSERT_TRUE(chosen_optimal(ps.name, v)) << what << ": enumeration finds another design first, at " << v;
+      }
+      EXPECT_FALSE(chosen_optimal(ps.name, e->beyond)) << what << " beyond " << e->beyond;
+      if (e->returns_at) {
+        ++returns;
+        EXPECT_TRUE(chosen_optimal(ps.name, *e->returns_at)) << what << " returns at " << *e->returns_at;
+        EXPECT_GT((*e->returns_at - e->beyond) * (e->beyond - e->value), 0) << what << ": past the exit";
+      }
+    }
+  }
+}
+
+TEST(SensitivityStudy, RangeEndsOnStepsAreTheFirstSwitchOfSteppingEnumeration) {
+  // The shipped thesis-40min (1000 mAh steps): the MN701S/26x8.5 first gives way to the P80/32x11
+  // at 2874 g of water, 48.5552 min and 4045 g of frame, and wins again after each.
+  const bnb::Problem p = thesis_40min();
+  const SensitivityReport r =
+      study(p, {"design.payload.water_g", "design.required_flight_time_min", "design.masses.frame_g"}, true);
+  EXPECT_NEAR(r.parameters[0].range.high.value, 2873.87, 0.01);
+  EXPECT_NEAR(r.parameters[1].range.high.value, 48.5552, 1e-4);
+  EXPECT_NEAR(r.parameters[2].range.high.value, 4044.87, 0.01);
+  int ends = 0, returns = 0;
+  expect_ranges_are_first_switches(p, r, "thesis-40min", 400, ends, returns);
+  EXPECT_GE(ends, 5);
+  EXPECT_GE(returns, 3);
+}
+
+TEST(SensitivityStudy, RangeEndsOnStepsAreTheFirstSwitchOnRandomInstances) {
+  int studied = 0, ends = 0, returns = 0;
+  for (std::uint64_t seed = 1; seed <= 120 && studied < 12; ++seed) {
+    auto inst = bnb::testing::random_instance(seed, 4, 2);
+    if (inst.spec.objective == DesignObjective::kMaxScreeningScore) continue;
+    inst.spec.batteries.capacity_step_mAh = 500;
+    auto p = bnb::testing::build_problem(inst);
+    if (!p) continue;
+    StudyOptions o;
+    o.ranges = true;
+    o.parameters = {"design.payload.water_g", "design.masses.frame_g"};
+    auto r = run_study(*p, o);
+    if (!r) continue;  // infeasible instances
+    ++studied;
+    expect_ranges_are_first_switches(*p, *r, inst.label, 120, ends, returns);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  EXPECT_GE(studied, 8);
+  EXPECT_GE(ends, 8);
+}
+
 TEST(SensitivityStudy, ADegeneratePointIsFlaggedNotReportedAsNumbers) {
   // Continuous capacity, and the thrust-ratio limit set to the ratio the optimum flies at: the
   // thrust and flight-time rows bind together on one variable (LICQ fails).
