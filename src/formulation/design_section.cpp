@@ -267,19 +267,45 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
     }
   }
 
+  // One rule for every constraint: `false` in its key switches it off, a number sets its limit.
+  // The flight time has two keys, required_flight_time_min and constraints.min_flight_time_min
+  // (the same constraint): either may be given, or both when they agree; a number in one and
+  // false or another number in the other is refused.
   auto& c = d.constraints;
-  if (auto t = table.optional_table("constraints")) {
-    for (const auto& def : constraint_table()) read_switch(*t, def, c);
+  const auto constraints = table.optional_table("constraints");
+  if (constraints) {
+    for (const auto& def : constraint_table()) read_switch(*constraints, def, c);
   }
+  bool flight_time_off = constraints && constraints->contains("min_flight_time_min") &&
+                         !c.on(Constraint::kMinFlightTime);
   if (table.contains("required_flight_time_min")) {
     auto& s = c.setting(Constraint::kMinFlightTime);
+    const bool other = constraints && constraints->contains("min_flight_time_min");
+    const toml::node* node = table.raw("required_flight_time_min");
+    bool on = true;
+    double limit = 0;
+    if (auto b = node->as_boolean()) {
+      if (b->get()) table.fail("required_flight_time_min", "give a number of minutes, or false to switch it off");
+      on = false;
+    } else {
+      limit = table.number("required_flight_time_min", constraint_def(Constraint::kMinFlightTime).limit_range);
+    }
+    if (other && (on != s.enabled || (on && limit != s.limit))) {
+      table.fail("required_flight_time_min",
+                 fmt::format("{} contradicts constraints.min_flight_time_min = {} (one constraint, two keys): give "
+                             "one, e.g. --set design.required_flight_time_min=false to switch it off",
+                             on ? fmt::format("{:g}", limit) : std::string("false"),
+                             s.enabled ? fmt::format("{:g}", s.limit) : std::string("false")));
+    }
     s.where = table.pos("required_flight_time_min");
-    s.enabled = true;
-    s.limit = table.number("required_flight_time_min", constraint_def(Constraint::kMinFlightTime).limit_range);
+    s.enabled = on;
+    if (on) s.limit = limit;
+    flight_time_off = !on;
   }
   read_flight_beyond_hover(table, c, d.flight.beyond);
   const auto& od = objective_def(d.objective);
-  if (od.needs_flight_time && !c.on(Constraint::kMinFlightTime)) {
+  // An objective that needs a flight time takes it switched off only when asked in so many words.
+  if (od.needs_flight_time && !c.on(Constraint::kMinFlightTime) && !flight_time_off) {
     table.fail("objective", fmt::format("{} needs required_flight_time_min", od.name));
   }
   if (d.objective == DesignObjective::kMaxScreeningScore && c.on(Constraint::kMinFlightTime)) {

@@ -339,4 +339,10 @@ Expected<DesignJobResult> run_design(const std::string& formulation_path, const 
   return job->run(options);
 }
 
+std::string shell_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 }  // namespace heliodrone::jobs

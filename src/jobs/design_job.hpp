@@ -105,4 +105,7 @@ class DesignJob {
 Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const DesignJobOptions& options, const std::string& catalog_dir = "");
 
+// `s` quoted for a POSIX shell (single quotes), for the commands the jobs print to re-run a result.
+std::string shell_quoted(const std::string& s);
+
 }  // namespace heliodrone::jobs

@@ -20,12 +20,6 @@ using pareto::ParetoObjective;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::string shell_quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::string unit_of(ParetoObjective o) { return pareto::pareto_objective_def(o).unit; }
 
 std::string value_text(ParetoObjective o, double v) {

@@ -90,6 +90,22 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
     if (!study) throw HeliodroneError(study.error());
     r.report = std::move(*study);
     r.report.file = f.file;
+    if (!r.coupled) {
+      // Each constraint's objective_if_off re-runs as a design with that constraint switched off.
+      std::string prefix = "heliodrone design " + shell_quoted(f.file);
+      if (f.catalog_source == "--catalog") prefix += " --catalog " + shell_quoted(f.catalog_dir);
+      for (const auto& o : f.overrides) prefix += " --set " + shell_quoted(o.path + "=" + o.value);
+      bool any = false;
+      for (auto& c : r.report.constraints) {
+        if (c.off_override.empty()) continue;
+        c.if_off_command = prefix + " --set " + shell_quoted(c.off_override);
+        any = true;
+      }
+      if (any) {
+        r.report.notes.push_back("each constraint's 'off' re-runs with `heliodrone design` and --set KEY=false "
+                                 "(the JSON's if_off_command)");
+      }
+    }
     if (r.coupled) {
       r.report.subject = "the coupled job's final drone";
       r.report.notes.insert(

@@ -371,6 +371,11 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
           if (s.best && s.design) {
             cs.objective_if_off = s.objective;
             cs.design_if_off = *s.design;
+            // The flight time's limit has two keys: switch it off in the one the formulation used.
+            const std::string& field = params.limits.setting(*c).where.field;
+            cs.off_override = *c == Constraint::kMinFlightTime && field.find("required_flight_time_min") != std::string::npos
+                                  ? "design.required_flight_time_min=false"
+                                  : "design.constraints." + std::string(constraint_def(*c).key) + "=false";
           }
         }
       }
@@ -547,6 +552,7 @@ json SensitivityReport::to_json() const {
                     {"multiplier_note", c.multiplier_note},
                     {"objective_if_off", c.objective_if_off ? json(*c.objective_if_off) : json(nullptr)},
                     {"design_if_off", c.design_if_off ? brief(*c.design_if_off) : json(nullptr)},
+                    {"if_off_command", c.if_off_command.empty() ? json(nullptr) : json(c.if_off_command)},
                     {"status_if_off", c.if_off_status}});
   }
   out["constraints"] = cons;

@@ -75,6 +75,10 @@ struct ConstraintSensitivity {
   std::string if_off_status;       // of the re-solve with it off: optimal, infeasible
   std::optional<double> objective_if_off;
   std::optional<bnb::DesignRecord> design_if_off;
+  // The `--set` that switches it off in a formulation (filled in by the study; the job adds the
+  // whole `heliodrone design ...` command that reproduces objective_if_off).
+  std::string off_override;
+  std::string if_off_command;
 };
 
 struct Tornado {

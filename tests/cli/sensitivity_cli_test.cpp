@@ -178,5 +178,44 @@ TEST(SensitivityCli, AnUnwritableOutFolderIsRefusedBeforeTheWork) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+TEST(SensitivityCli, EachObjectiveIfOffIsWhatItsCommandGives) {
+  // thesis-40min gives its flight time as required_flight_time_min: switched off by that key, its
+  // min-mass optimum is 7.4093 kg, the study's objective_if_off.
+  const auto dir = scratch();
+  auto r = run_heliodrone(dir, "sensitivity '" + kSource + "/formulations/thesis-40min.toml' --format json --params "
+                                                           "design.payload.water_g");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  int checked = 0;
+  bool flight_time = false;
+  for (const auto& c : j["constraints"]) {
+    if (c["objective_if_off"].is_null()) continue;
+    std::string command = c["if_off_command"].get<std::string>();
+    ASSERT_EQ(command.rfind("heliodrone design ", 0), 0u) << command;
+    command = command.substr(std::string("heliodrone ").size()) + " --format json";
+    const auto d = run_heliodrone(dir, command);
+    ASSERT_EQ(d.status, 0) << command << "\n" << d.err;
+    const json dj = json::parse(d.out);
+    EXPECT_NEAR(dj["objective"]["value"].get<double>(), c["objective_if_off"].get<double>(),
+                1e-9 * c["objective_if_off"].get<double>())
+        << command;
+    EXPECT_EQ(dj["design"]["label"], c["design_if_off"]["label"]) << command;
+    if (c["name"] == "min_flight_time_min") {
+      flight_time = true;
+      EXPECT_NE(command.find("design.required_flight_time_min=false"), std::string::npos) << command;
+      EXPECT_NEAR(c["objective_if_off"].get<double>(), 7.4093, 1e-4);
+    }
+    ++checked;
+  }
+  EXPECT_TRUE(flight_time);
+  EXPECT_GE(checked, 5);
+  // The other key switched off while required_flight_time_min gives a number: refused, not ignored.
+  r = run_heliodrone(dir, "design '" + kSource + "/formulations/thesis-40min.toml' --set "
+                                                 "design.constraints.min_flight_time_min=false");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("thesis-40min.toml:"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace heliodrone::cli::testing
