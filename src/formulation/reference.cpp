@@ -155,7 +155,8 @@ std::vector<KeyDoc> make_table() {
       {"design.objective", "string", "", "\"max-flight-time\"", kNone, ""},  // filled below from the objective table
       {"design.rotors", "array of integers", "", "[4]", kNone, "rotor counts to choose from, 3..16"},
       {"design.required_flight_time_min", "number", "min", "", constraint_def(Constraint::kMinFlightTime).limit_range,
-       "required hover flight time (the limit of min_flight_time_min); needed by min-mass, min-cost, max-payload"},
+       "required hover flight time (the limit of min_flight_time_min: give one of the two keys, or both "
+       "alike); needed by min-mass, min-cost, max-payload; false switches it off"},
       {"design.screening_capacities_mAh", "array of numbers", "mAh", "", lo_open(0, 1e7),
        "max-screening-score: the capacities whose mean hover time is the score"},
       {"design.screening", "table", "", "", kNone, "max-screening-score: evenly spaced capacities"},

@@ -143,8 +143,12 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
       s.points = static_cast<int>(end - start + 1);
       s.from = out.points[start].values;
       s.to = out.points[end].values;
-      s.capacity_from_mAh = out.points[start].point.drone->capacity_mAh;
-      s.capacity_to_mAh = out.points[end].point.drone->capacity_mAh;
+      // The capacities its own points span (a run of one drone can resize its pack from point to point).
+      s.capacity_from_mAh = s.capacity_to_mAh = out.points[start].point.drone->capacity_mAh;
+      for (std::size_t k = start; k <= end; ++k) {
+        s.capacity_from_mAh = std::min(s.capacity_from_mAh, out.points[k].point.drone->capacity_mAh);
+        s.capacity_to_mAh = std::max(s.capacity_to_mAh, out.points[k].point.drone->capacity_mAh);
+      }
       // Drawn through its points (from and to alone would cut the corners of the steps).
       for (std::size_t k = start; k <= end; ++k) s.curve.push_back(out.points[k].values);
       out.segments.push_back(s);

@@ -69,6 +69,9 @@ TEST(CoupledFront, IsTheNonDominatedSetOfEveryEvaluatedPoint) {
       ASSERT_LT(at, ours.size());
       EXPECT_EQ(v, ours[at]) << seg.combination;
       EXPECT_EQ(front.points[at].point.drone->label, seg.combination);
+      // Its capacity range spans its own points' packs.
+      EXPECT_GE(front.points[at].point.drone->capacity_mAh, seg.capacity_from_mAh) << seg.combination;
+      EXPECT_LE(front.points[at].point.drone->capacity_mAh, seg.capacity_to_mAh) << seg.combination;
       ++at;
     }
   }
