@@ -53,6 +53,12 @@ if(pybind11_FOUND)
   set_target_properties(heliodrone_python PROPERTIES OUTPUT_NAME heliodrone
                                                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
   target_link_libraries(heliodrone_python PRIVATE heliodrone_lib fmt::fmt)
+  # Installed where Debian's python3 looks (PREFIX/lib/python3/dist-packages), finding the
+  # installed library relative to itself, whatever the prefix given to cmake --install.
+  set(HELIODRONE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+      "where cmake --install puts the Python module, relative to the prefix")
+  set_target_properties(heliodrone_python PROPERTIES INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS heliodrone_python LIBRARY DESTINATION ${HELIODRONE_PYTHON_INSTALL_DIR})
 endif()
 
 install(TARGETS heliodrone_lib EXPORT heliodroneTargets

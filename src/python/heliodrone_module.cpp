@@ -9,6 +9,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,18 @@ PyObject* g_error = nullptr;  // heliodrone.Error (kept for the interpreter's li
   inst.attr("field") = e.where.field;
   PyErr_SetObject(g_error, inst.ptr());
   throw py::error_already_set();
+}
+
+// The batch's messages name the command line's options; in Python they are keyword arguments.
+Error pythonic(Error e) {
+  static const std::pair<const char*, const char*> kWords[] = {
+      {"--resume", "resume=True"}, {"another --out", "another out="}, {"--out", "out="}};
+  for (const auto& [cli, py] : kWords) {
+    for (std::size_t at = e.message.find(cli); at != std::string::npos; at = e.message.find(cli, at + std::strlen(py))) {
+      e.message.replace(at, std::strlen(cli), py);
+    }
+  }
+  return e;
 }
 
 [[noreturn]] void raise_input(const std::string& message) {
@@ -166,7 +179,7 @@ py::object batch(const std::string& study_path, int jobs, const std::optional<st
   };
   auto r = heliodrone::batch::run_batch(*study, o);
   if (interrupted) throw py::error_already_set();
-  if (!r) raise(r.error());
+  if (!r) raise(pythonic(r.error()));
   json records = json::array();
   for (auto& rec : r->records) records.push_back(std::move(rec));
   return from_json(records);

@@ -84,6 +84,11 @@ class Batch(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(out, "cases.csv")))
             again = heliodrone.batch(os.path.join(CORPUS, "case-list.toml"), out=out, resume=True)
             self.assertEqual(without_seconds(again), without_seconds(recs))
+            # Without resume the folder is refused, in Python's words, not the command line's.
+            with self.assertRaises(heliodrone.Error) as e:
+                heliodrone.batch(os.path.join(CORPUS, "case-list.toml"), out=out)
+            self.assertIn("resume=True", str(e.exception))
+            self.assertNotIn("--resume", str(e.exception))
 
     def test_a_bad_study_raises_with_its_position(self):
         with tempfile.TemporaryDirectory() as d:
