@@ -79,6 +79,13 @@ std::string BatchOptions::validate() const {
 json BatchSummary::to_json() const {
   json j;
   j["study"] = study;
+  j["status"] = limited() > 0 ? "partial" : stopped ? "stopped" : "complete";
+  if (limited() > 0) {
+    j["partial"] = {{"stopped_by", "limit"},
+                    {"missing", fmt::format("{} cases stopped by their solve's limit (status \"limit\") before an "
+                                            "optimum was proved",
+                                            limited())}};
+  }
   j["cases"] = cases;
   j["shard_cases"] = shard_cases;
   j["done"] = done();
@@ -90,20 +97,33 @@ json BatchSummary::to_json() const {
   j["seconds"] = seconds;
   j["workers"] = workers;
   j["stopped"] = stopped;
+  if (merged_shards > 0) j["merged_shards"] = merged_shards;
   return j;
 }
 
 std::string BatchSummary::to_text() const {
-  std::string o = fmt::format("batch {}: {} of {} done", study, done(), plural(shard_cases, "case", "cases"));
+  std::string o = fmt::format("batch {}: {}{} of {} done", study, limited() > 0 ? "PARTIAL, " : "", done(),
+                              plural(shard_cases, "case", "cases"));
   if (shard_cases != cases) o += fmt::format(" (this shard; the study has {})", cases);
   o += "\n";
+  if (limited() > 0) {
+    o += fmt::format("  PARTIAL    {} stopped by their solve's limit (status limit) before an optimum was proved: "
+                     "their records hold the best design found, if any (exit status 4)\n",
+                     plural(limited(), "case was", "cases were"));
+  }
   std::string counts;
   for (const auto& [k, v] : by_status) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", v, k);
   o += fmt::format("  outcomes   {}\n", counts.empty() ? "none" : counts);
-  o += fmt::format("  this run   {} in {:.2f} s ({:.1f} cases/s) on {}", plural(run, "case", "cases"), seconds,
-                   seconds > 0 ? static_cast<double>(run) / seconds : 0.0, plural(static_cast<std::size_t>(workers), "worker", "workers"));
-  if (previous > 0) o += fmt::format("; {} from the ledger", previous);
-  o += "\n";
+  if (merged_shards > 0) {
+    o += fmt::format("  merged     {} from {} (their solves took {:.2f} s)\n", plural(previous, "case", "cases"),
+                     plural(static_cast<std::size_t>(merged_shards), "shard", "shards"), seconds);
+  } else {
+    o += fmt::format("  this run   {} in {:.2f} s ({:.1f} cases/s) on {}", plural(run, "case", "cases"), seconds,
+                     seconds > 0 ? static_cast<double>(run) / seconds : 0.0,
+                     plural(static_cast<std::size_t>(workers), "worker", "workers"));
+    if (previous > 0) o += fmt::format("; {} from the ledger", previous);
+    o += "\n";
+  }
   if (stopped) o += "  stopped before the end: the ledger is kept; rerun with --resume to finish\n";
   for (const auto& f : files) o += "  wrote      " + f + "\n";
   return o;
@@ -320,6 +340,7 @@ Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const
   sum.cases = sum.shard_cases = ms.front().cases;
   sum.previous = all.size();
   sum.workers = 0;
+  sum.merged_shards = static_cast<int>(ms.size());
   double seconds = 0;
   for (const auto& m : ms) seconds += m.summary.value("seconds", 0.0);
   sum.seconds = seconds;

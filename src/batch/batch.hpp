@@ -58,9 +58,16 @@ struct BatchSummary {
   double seconds = 0;
   int workers = 1;
   bool stopped = false;        // by stop_requested: the ledger is resumable
+  int merged_shards = 0;       // batch merge: the shards joined (their cases are `previous`)
   std::vector<std::string> files;  // written (complete batches)
 
   std::size_t done() const { return previous + run; }
+  // Cases whose solve was stopped by a limit (time, nodes) before it proved its answer: the
+  // batch is then partial (exit status 4), though every case ran.
+  std::size_t limited() const {
+    const auto it = by_status.find("limit");
+    return it == by_status.end() ? 0 : it->second;
+  }
   nlohmann::ordered_json to_json() const;
   std::string to_text() const;  // the summary `heliodrone batch` prints
 };

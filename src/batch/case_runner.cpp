@@ -365,8 +365,10 @@ json CaseRunner::run_coupled(std::size_t case_id) {
   const json& joint = j["joint"];
   const bool has_joint = joint.is_object() && joint["best"].is_object();
   const json& chosen = has_joint ? joint["best"] : loop;
+  const JointObjective jo = has_joint ? r.report.joint->objective : r.report.spec.joint_objective;
   keep(rec, "objective",
        {{"name", has_joint ? joint["objective"] : json(to_string(r.report.spec.joint_objective))},
+        {"unit", unit_of(jo)},
         {"value", has_joint ? joint["value"] : loop["objective_value"]}});
   keep(rec, "design", chosen["drone"]);
   json lp = point(loop);

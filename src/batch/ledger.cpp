@@ -120,6 +120,26 @@ Ledger::~Ledger() {
   }
 }
 
+namespace {
+
+// The leaves where two provenance records differ, as "study.sha256: was X, now Y" (a dotted path
+// from the root; the sha256 of the study, case list, formulation or catalogue names the input).
+void differences(const json& was, const json& now, const std::string& path, std::vector<std::string>& out) {
+  if (was.is_object() && now.is_object()) {
+    for (auto it = was.begin(); it != was.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      differences(it.value(), now.contains(it.key()) ? now[it.key()] : json(), p, out);
+    }
+    for (auto it = now.begin(); it != now.end(); ++it) {
+      if (!was.contains(it.key())) differences(json(), it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
+    }
+    return;
+  }
+  if (was != now) out.push_back(fmt::format("{}: was {}, now {}", path, was.dump(), now.dump()));
+}
+
+}  // namespace
+
 Expected<Ledger> Ledger::open(const std::string& dir, const Manifest& manifest, bool resume) {
   Ledger l;
   l.dir_ = dir;
@@ -148,9 +168,18 @@ Expected<Ledger> Ledger::open(const std::string& dir, const Manifest& manifest, 
     if (!old) return old.error();
     const std::string file = (fs::path(dir) / kManifest).string();
     if (old->provenance != manifest.provenance || old->cases != manifest.cases) {
-      return bad(file, 0, "the batch in this folder was run from other inputs (study, case list, formulation, "
-                          "catalogue, version or solver options differ): it cannot be resumed with these; give "
-                          "another --out");
+      // Say which input changed, with both values (hashes for files).
+      std::vector<std::string> changed;
+      differences(old->provenance, manifest.provenance, "", changed);
+      if (old->cases != manifest.cases) {
+        changed.push_back(fmt::format("cases: was {}, now {}", old->cases, manifest.cases));
+      }
+      std::string what;
+      for (std::size_t i = 0; i < changed.size() && i < 4; ++i) what += (i ? "; " : "") + changed[i];
+      if (changed.size() > 4) what += fmt::format("; and {} more", changed.size() - 4);
+      return bad(file, 0, fmt::format("the batch in this folder was run from other inputs ({}): it cannot be resumed "
+                                      "with these; give another --out",
+                                      what));
     }
     if (old->shard_index != manifest.shard_index || old->shard_count != manifest.shard_count) {
       return bad(file, 0, fmt::format("the batch in this folder is shard {}/{}, not {}/{}", old->shard_index,

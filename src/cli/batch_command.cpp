@@ -130,7 +130,7 @@ int run_batch_command(const BatchArgs& a) {
   }
   std::cout << std::flush;
   OutputFiles::release_signals();  // stopped by a signal: now end by it (130 for SIGINT)
-  return kExitOk;
+  return r->summary.limited() > 0 ? kExitPartial : kExitOk;
 }
 
 CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {

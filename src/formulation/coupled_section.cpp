@@ -16,6 +16,15 @@ const char* to_string(JointObjective o) {
   return "?";
 }
 
+const char* unit_of(JointObjective o) {
+  switch (o) {
+    case JointObjective::kMinFleetCost: return "USD";
+    case JointObjective::kMinFieldTime: return "s";
+    case JointObjective::kMaxFlightTime: return "min";
+  }
+  return "";
+}
+
 CoupledSpec read_coupled_section(const TomlTable& root) {
   CoupledSpec s;
   const auto coupled = root.table_or_empty("coupled");

@@ -33,6 +33,8 @@ enum class JointObjective {
   kMaxFlightTime,  // "max-flight-time": hover flight time of the drone [min]
 };
 const char* to_string(JointObjective o);
+// The unit of joint_value (design/joint.hpp): USD, s, min.
+const char* unit_of(JointObjective o);
 
 // The fleet's prices are the formulation's [prices] (model/prices.hpp), one price model for the
 // optimiser and the coupled job.

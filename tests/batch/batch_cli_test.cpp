@@ -207,6 +207,10 @@ TEST(BatchCli, ShardsMergedEqualTheUnshardedRun) {
   EXPECT_NE(partial.err.find("shard 1/3 is missing"), std::string::npos) << partial.err;
   const auto r = run_heliodrone(dir, "batch merge" + dirs + " --out " + q(dir / "merged"));
   ASSERT_EQ(r.status, 0) << r.err;
+  // The summary counts what was merged (not "0 cases on 0 workers").
+  const std::size_t n = records(ref / "cases.jsonl").size();
+  EXPECT_NE(r.out.find(fmt::format("merged     {} cases from 3 shards", n)), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("0 workers"), std::string::npos) << r.out;
   expect_complete(dir / "merged", ref);
   EXPECT_EQ(without_seconds_column(cli::testing::slurp(dir / "merged" / "cases.csv")),
             without_seconds_column(cli::testing::slurp(ref / "cases.csv")));

@@ -123,6 +123,10 @@ TEST(Batch, ACoupledStudyKeepsTheLoopAndTheDrone) {
     EXPECT_EQ(r["loop"]["cycles_per_day"], 2);
     EXPECT_TRUE(r["design"]["motor"].is_string());
     EXPECT_TRUE(r["joint"].is_null());  // joint = false
+    // The objective carries its unit, as the design job's records do.
+    EXPECT_EQ(r["objective"]["name"], "min-fleet-cost");
+    EXPECT_EQ(r["objective"]["unit"], "USD");
+    EXPECT_GT(r["objective"]["value"].get<double>(), 0);
   }
 }
 
@@ -154,6 +158,16 @@ TEST(Batch, ATimeLimitPerCaseIsRecordedAsLimitWithTheBestDesignFound) {
     EXPECT_NE(rec["message"].get<std::string>().find("time limit"), std::string::npos);
     EXPECT_EQ(rec["provenance"]["solver"]["time_limit_per_case_s"], 1e-6);
   }
+  // The batch says it is partial, in JSON and on its first line.
+  EXPECT_EQ(r->summary.limited(), r->records.size());
+  EXPECT_EQ(r->summary.to_json()["status"], "partial");
+  const std::string text = r->summary.to_text();
+  EXPECT_NE(text.substr(0, text.find('\n')).find("PARTIAL"), std::string::npos) << text;
+  // Without the limit: complete.
+  auto full = run_batch(s, BatchOptions{});
+  ASSERT_TRUE(full) << full.error().to_string();
+  EXPECT_EQ(full->summary.limited(), 0u);
+  EXPECT_EQ(full->summary.to_json()["status"], "complete");
 }
 
 TEST(Ledger, AResumeCutsATornLastLineAndRunsOnlyWhatIsMissing) {
@@ -188,6 +202,9 @@ TEST(Ledger, AResumeCutsATornLastLineAndRunsOnlyWhatIsMissing) {
   auto foreign = run_batch(other, o);
   ASSERT_FALSE(foreign);
   EXPECT_NE(foreign.error().message.find("other inputs"), std::string::npos) << foreign.error().to_string();
+  // It names the input that changed, with both values.
+  EXPECT_NE(foreign.error().message.find("solver.active_tolerance: was 0.001, now 0.01"), std::string::npos)
+      << foreign.error().to_string();
 }
 
 TEST(Ledger, TheCsvIsOneRowPerRecordWithAColumnPerLeaf) {
