@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -131,15 +132,52 @@ Status TomlDocument::apply_override(std::string_view path, std::string_view valu
   return {};
 }
 
+namespace {
+
+// Levenshtein distance (insertions, deletions, substitutions), for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
 void TomlDocument::finish() const {
   for (const auto& view : shared_->views) {
     for (const auto& [key, node] : *view.table) {
       std::string k(key.str());
       if (!view.used->count(k)) {
         const std::string path = view.path.empty() ? k : view.path + "." + k;
+        // The nearest key this table's reader knows, when it is near enough to be a slip.
+        std::string message = "unknown key";
+        // Near enough: at most a third of its letters (at least one) changed, and not all of them.
+        std::size_t best = std::min(std::max<std::size_t>(1, k.size() / 3), k.size() - 1) + 1;
+        std::string nearest;
+        auto consider = [&](const std::set<std::string>& keys) {
+          for (const auto& known : keys) {
+            const std::size_t d = edit_distance(k, known);
+            if (d < best) {
+              best = d;
+              nearest = known;
+            }
+          }
+        };
+        consider(*view.used);
+        if (auto it = shared_->asked.find(view.table); it != shared_->asked.end()) consider(it->second);
+        if (!nearest.empty()) message += fmt::format(" (did you mean '{}'?)", nearest);
         throw_input_error(shared_->overridden.count(path) ? SourcePos{"(override)", 0, 0, path}
                                                           : pos_of(shared_->file, node, path),
-                          "unknown key");
+                          message);
       }
     }
   }
@@ -186,7 +224,10 @@ SourcePos TomlTable::node_pos(const toml::node& node, std::string_view key) cons
   return pos_of(shared_->file, node, path);
 }
 
-bool TomlTable::contains(std::string_view key) const { return table_->contains(key); }
+bool TomlTable::contains(std::string_view key) const {
+  shared_->asked[table_].insert(std::string(key));
+  return table_->contains(key);
+}
 
 SourcePos TomlTable::pos(std::string_view key) const {
   if (const auto* node = table_->get(key)) return node_pos(*node, key);

@@ -4,6 +4,7 @@
 // this version does not have), naming file, line and column.
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -47,6 +48,8 @@ struct TomlShared {
     std::shared_ptr<std::set<std::string>> used;
   };
   std::vector<View> views;
+  // Keys a reader asked about with contains() (valid names that were absent), for suggestions.
+  std::map<const toml::table*, std::set<std::string>> asked;
   std::shared_ptr<std::set<std::string>> register_view(const toml::table* table, const std::string& path);
   KeyRegistry registry;
   std::vector<DefaultUsed> defaults;

@@ -80,5 +80,17 @@ TEST(TomlReader, FinishRefusesKeysNobodyReadAtAnyDepth) {
   EXPECT_EQ(error_of("a = 1\n", [](const TomlTable& t) { t.mark_known("a"); }), "(accepted)");
 }
 
+TEST(TomlReader, AnUnknownKeySuggestsTheNearestKeyItsTableKnows) {
+  // Read keys and keys only asked about (absent, valid) are both candidates; a far one is not.
+  auto reader = [](const TomlTable& t) {
+    (void)t.number_or("frame_g", 0);
+    (void)t.contains("required_flight_time_min");
+  };
+  EXPECT_EQ(error_of("required_fligh_time_min = 3\n", reader),
+            "t.toml:1:27: required_fligh_time_min: unknown key (did you mean 'required_flight_time_min'?)");
+  EXPECT_EQ(error_of("frame_kg = 3\n", reader), "t.toml:1:12: frame_kg: unknown key (did you mean 'frame_g'?)");
+  EXPECT_EQ(error_of("payload = 3\n", reader), "t.toml:1:11: payload: unknown key");
+}
+
 }  // namespace
 }  // namespace heliodrone

@@ -153,7 +153,7 @@ mass_g = 1971
 }
 
 TEST(DroneSection, BadInputsNameFileLineColumnKeyAndRule) {
-  EXPECT_EQ(error_of("[drone]\nrotor = 4\n"), "f.toml:2:9: drone.rotor: unknown key");
+  EXPECT_EQ(error_of("[drone]\nrotor = 4\n"), "f.toml:2:9: drone.rotor: unknown key (did you mean 'rotors'?)");
   EXPECT_EQ(error_of("[drone]\nrotors = \"four\"\n"), "f.toml:2:10: drone.rotors: expected an integer, found a string");
   EXPECT_EQ(error_of("[drone]\nrotors = 2\n"), "f.toml:2:10: drone.rotors: 2 is out of range, must be in [3, 16]");
   EXPECT_EQ(error_of("[battery]\ndepth_of_discharge = 1.4\n"),
