@@ -194,7 +194,7 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--catalog", args->catalog_dir, "catalogue folder in place of the formulation's");
   sub->add_option("--nlp", args->job.front.nlp, "node NLP of the branch-and-bound: none (default, exact bracketing), ipopt, nlopt")
       ->check(CLI::IsMember({"none", "ipopt", "nlopt"}));
-  sub->add_option("--time-limit", args->job.front.time_limit_s, "wall-clock limit [s] (default 600)")->check(CLI::PositiveNumber);
+  sub->add_option("--time-limit", args->job.front.time_limit_s, "wall-clock limit [s] of a design front (default 600; a front it stops is partial, exit status 4)")->check(CLI::PositiveNumber);
   sub->add_option("--max-drones", args->max_drones, "coupled fronts: drones available (replaces [coupled] max_drones)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--out", args->out_dir, "folder for front.json, front.csv and front.svg (gnuplot; with front.dat, front.gp)");

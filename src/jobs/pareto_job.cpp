@@ -374,11 +374,17 @@ ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const P
       const int most = spec.max_drones;
       progress = [&o, start, most](const JointProgress& p) {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        o.progress_text(fmt::format("coupled front: fleets of {} of {} drones, {} points of this fleet ({} devices), {:.1f} s",
-                                    p.drones, most, p.evaluated, p.devices, s));
+        // What is left, at the mean time of the fleet sizes done so far.
+        std::string left;
+        if (p.drones > 1 && most > p.drones) left = fmt::format(", about {:.0f} s left", s / (p.drones - 1) * (most - p.drones + 1));
+        o.progress_text(fmt::format("coupled front: fleets of {} of {} drones, {} points of this fleet ({} devices), {:.1f} s{}",
+                                    p.drones, most, p.evaluated, p.devices, s, left));
       };
     }
     r.coupled_front = pareto::coupled_front(field, f.field->path, spec, *sizer, r.objectives, o.front.reference, progress);
+    r.coupled_front.notes.push_back(
+        "a coupled front evaluates every fleet size to the end (--time-limit bounds design fronts only); on a terminal "
+        "the progress line estimates what is left");
     return r;
   }
   if (!f.design) {

@@ -1026,16 +1026,14 @@ void Engine::finish(DesignFront& out) {
       return d;
     };
     std::vector<double> nearest(sorted.size(), kInf);
-    auto update = [&]() {
-      for (std::size_t k = 0; k < sorted.size(); ++k) {
-        if (listed[k]) continue;
-        nearest[k] = kInf;
-        for (std::size_t q = 0; q < sorted.size(); ++q) {
-          if (listed[q]) nearest[k] = std::min(nearest[k], dist2(k, q));
-        }
-      }
-    };
-    update();
+    std::vector<std::size_t> chosen;
+    for (std::size_t q = 0; q < sorted.size(); ++q) {
+      if (listed[q]) chosen.push_back(q);
+    }
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+      if (listed[k]) continue;
+      for (std::size_t q : chosen) nearest[k] = std::min(nearest[k], dist2(k, q));
+    }
     while (static_cast<int>(count) < opt_.max_points) {
       std::size_t far = sorted.size();
       for (std::size_t k = 0; k < sorted.size(); ++k) {

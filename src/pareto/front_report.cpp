@@ -75,7 +75,9 @@ ojson switches_json(const std::vector<ParetoObjective>& objectives, const std::v
 ojson hypervolume_json(const std::vector<ParetoObjective>& objectives, const Hypervolume& hv) {
   std::string unit;
   for (auto o : objectives) {
-    const std::string u = pareto_objective_def(o).unit;
+    // A count's factor is named by what it counts (USD x h x devices); a ratio has none.
+    std::string u = pareto_objective_def(o).unit;
+    if (u.empty() && (o == ParetoObjective::kDrones || o == ParetoObjective::kDevices)) u = to_string(o);
     if (!u.empty()) unit += (unit.empty() ? "" : " x ") + u;
   }
   return {{"value", hv.value}, {"reference", values_json(objectives, hv.reference)}, {"unit", unit},

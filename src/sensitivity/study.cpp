@@ -429,7 +429,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
         ps.d_capacity_mAh = dq(StudyLeafNlp::kCapacity);
         ps.d_auw_g = dq(StudyLeafNlp::kAuw);
         ps.d_hover_power_w = dq(StudyLeafNlp::kHoverPower);
-        ps.elasticity = rep.continuous_objective != 0 ? ps.d_objective * ps.value / rep.continuous_objective : nan;
+        // + 0.0: a parameter at 0 (sea level) gives -0.0, printed "-0".
+        ps.elasticity = rep.continuous_objective != 0 ? ps.d_objective * ps.value / rep.continuous_objective + 0.0 : nan;
       }
 
       if (!options.ranges) {
@@ -620,7 +621,8 @@ std::string SensitivityReport::to_table() const {
   for (const auto& p : parameters) {
     if (p.valid) {
       o += fmt::format("    {:<40} {:>10.5g} {:<7} d_obj {:>10.4g}  d_cap {:>9.4g} mAh  d_auw {:>9.4g} g  elast {:>7.3f}\n",
-                       p.name, p.value, p.unit, p.d_objective, p.d_capacity_mAh, p.d_auw_g, p.elasticity);
+                       p.name, p.value, p.unit, p.d_objective, p.d_capacity_mAh, p.d_auw_g,
+                       std::round(p.elasticity * 1e3) / 1e3 + 0.0);  // no "-0.000"
     } else {
       o += fmt::format("    {:<40} {:>10.5g} {:<7} not differentiable here: {}\n", p.name, p.value, p.unit, p.why);
     }
