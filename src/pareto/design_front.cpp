@@ -177,6 +177,9 @@ class Engine {
     // Stepped capacities make the front a finite set of points, unless payload is an objective
     // (its extra payload is continuous at every capacity).
     finite_ = !continuous_ && std::find(obj_.begin(), obj_.end(), ParetoObjective::kPayload) == obj_.end();
+    // What varies along a stretch of a two-objective front: with a payload objective the extra
+    // payload is continuous at every capacity (stepped or not), so stretches are curves.
+    curves_ = !finite_;
     if (!pb.closed_form()) {
       // The leaf curves are solved as the branch-and-bound solves its leaves (same local NLP and
       // certified gap), so a curve and the front points on it agree.
@@ -450,6 +453,7 @@ class Engine {
   Vec scale_, lo_;                      // ranges of the extremes (min-form)
   bool continuous_ = true;
   bool finite_ = false;                 // a finite front: searched to the end whatever the tolerance
+  bool curves_ = true;                  // 2-D stretches are curves (switches bisected on leaf solves)
   long limited_gaps_ = 0;               // 2-D gaps whose solve hit a limit
   bool switches_out_of_time_ = false;   // switches_2d stopped by the time limit
   std::vector<Pt> pool_;
@@ -631,8 +635,8 @@ void Engine::switches_2d(DesignFront&) {
       sw.from = pb_.describe(l.leaf);
       sw.to = pb_.describe(r.leaf);
       double lo = std::max(l.e_max, l.y[1]), hi = r.y[1];
-      if (!continuous_) {
-        // Stepped capacities: the left point is optimal up to lo, the right one from hi on.
+      if (!curves_) {
+        // A finite front: the left point is optimal up to lo, the right one from hi on.
         const bool closed = hi - lo <= tol(1);
         sw.resolved = closed;
         sw.value = from_min_form(obj_[1], closed ? hi : 0.5 * (lo + hi));
@@ -1102,12 +1106,12 @@ void Engine::finish(DesignFront& out) {
       s.leaf = leaf;
       s.combination = pb_.describe(leaf);
       s.points = static_cast<int>(end - start + 1);
-      s.continuous = continuous_;
+      s.continuous = curves_;
       const Pt& p0 = pool_[static_cast<std::size_t>(order[start])];
       const Pt& p1 = pool_[static_cast<std::size_t>(order[end])];
       Vec y_from = p0.y, y_to = p1.y;
       double c_from = p0.point.capacity_mAh, c_to = p1.point.capacity_mAh;
-      if (continuous_) {
+      if (curves_) {
         // The curve runs on to the switch points (exact leaf solves there).
         const SwitchPoint* before = start > 0 ? switch_between(order[start - 1], order[start]) : nullptr;
         const SwitchPoint* after = end + 1 < order.size() ? switch_between(order[end], order[end + 1]) : nullptr;
@@ -1187,8 +1191,13 @@ void Engine::finish(DesignFront& out) {
   }
   if (m_ == 3) out.notes.push_back("segments and switch points are given for two-objective fronts; a three-objective "
                                    "front is a set of points");
-  if (!continuous_) {
+  if (finite_) {
     out.notes.push_back(fmt::format("capacities in {:g} mAh steps: the front is a finite set of points", formulation_.capacity_step_mAh));
+  } else if (!continuous_) {
+    out.notes.push_back(fmt::format(
+        "capacities in {:g} mAh steps, payload continuous at each: the front's stretches are curves (at one capacity the "
+        "payload grows with the mass limit until another constraint binds), with jumps where the capacity steps",
+        formulation_.capacity_step_mAh));
   }
   if (formulation_.objective == DesignObjective::kMaxScreeningScore) {
     out.notes.push_back("the formulation's max-screening-score objective is replaced by each point's own; its "

@@ -31,9 +31,11 @@
 //    point is found by bisection on the two combinations' exact leaf solves to
 //    `switch_tolerance` x the range, then checked by a full solve on each side (a third
 //    combination found there is inserted and the switch found again). Segments are the winning
-//    combination, its capacity range and its end points. With a capacity step the front is a
-//    finite set of points: segments are runs of one combination and switches lie between
-//    points, exact once every gap is closed.
+//    combination, its capacity range and its end points. With a capacity step (and no payload
+//    objective) the front is a finite set of points, searched until every gap is closed:
+//    segments are runs of one combination and switches lie between points, exact. A payload
+//    objective keeps the stretches curves even with a capacity step (the extra payload is
+//    continuous at each capacity), with jumps where the capacity steps.
 //  - Three objectives, points only (no segments). Stepped capacities (a finite front): search
 //    regions of the two epsilons (Kirlik & Sayin 2014), each solved at its upper corner and cut by
 //    the box its optimum dominates, until every region is closed: exact. Continuous capacities:

@@ -314,7 +314,9 @@ void check_case(const Case& c, Tally& t) {
     }
 
     // Every enumerated front point is weakly dominated by ours: by a point, or (two objectives,
-    // continuous capacity) by the segment whose range holds it.
+    // a front of curves: continuous capacity, or a payload objective) by the segment whose range
+    // holds it. Segments say which they are.
+    for (const auto& s : f.segments) EXPECT_EQ(s.continuous, !f.finite) << label;
     const std::size_t held = 1 - std::min<std::size_t>(opt, 1);
     if (m == 3 && f.continuous) {
       // A continuous three-objective front is a surface, sampled (not exact): ours (optima only)
@@ -328,7 +330,7 @@ void check_case(const Case& c, Tally& t) {
     for (std::size_t k = 0; k < brute.y.size() && !(m == 3 && f.continuous); ++k) {
       const Vec& b = brute.y[k];
       bool covered = std::any_of(ours.begin(), ours.end(), [&](const Vec& y) { return weakly_dominates(y, b, tol); });
-      if (!covered && m == 2 && f.continuous) {
+      if (!covered && m == 2 && !f.finite) {
         const double native = from_min_form(c.objectives[held], b[held]);
         for (const auto& s : f.segments) {
           const double a = std::min(s.from[held], s.to[held]), z = std::max(s.from[held], s.to[held]);
@@ -351,7 +353,7 @@ void check_case(const Case& c, Tally& t) {
 
     // Switch points: on each side, enumeration's winner is the combination the switch names.
     t.segments_seen += static_cast<int>(f.segments.size());
-    if (m == 2 && f.continuous) {
+    if (m == 2 && !f.finite) {
       const auto leaves = all_leaves(pb);
       for (const auto& s : f.switches) {
         // Under the certified models two curves within the leaf gap cannot be told apart, so the

@@ -207,6 +207,36 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
   EXPECT_NEAR(payload->design.points.front().values[0], f.points.front().values[0], 1e-6 * f.points.front().values[0]);
 }
 
+TEST(ParetoJob, APayloadFrontOnSteppedCapacitiesIsMadeOfCurves) {
+  // thesis-40min (1000 mAh steps): at one capacity the payload grows with the mass limit, so
+  // the stretches are curves. max-payload at 12560 g gives 2944.3 g, a point between listed
+  // points that a segment holds (its combination, its mass range), and no listed point beats.
+  ParetoJobOptions o;
+  o.objectives = "mass,payload";
+  auto r = run_pareto(k40, {}, o);
+  ASSERT_TRUE(r && r->call.ok);
+  ASSERT_EQ(r->status(), pareto::FrontStatus::kFront);
+  const auto& f = r->design;
+  EXPECT_FALSE(f.finite);
+  EXPECT_FALSE(f.continuous);  // the capacity is stepped
+  ASSERT_FALSE(f.segments.empty());
+  for (const auto& s : f.segments) EXPECT_TRUE(s.continuous) << s.combination;
+  for (const auto& sw : f.switches) EXPECT_TRUE(sw.resolved) << sw.value;
+  auto d = run_design(k40, {{"design.objective", "\"max-payload\""}, {"design.constraints.max_auw_g", "12560"}},
+                      DesignJobOptions{});
+  ASSERT_TRUE(d && d->has_design());
+  const double payload_g = d->summary.design->check.payload_kg * 1000.0;
+  EXPECT_NEAR(payload_g, 2944.3, 0.05);
+  for (const auto& p : f.points) {
+    EXPECT_FALSE(p.values[0] <= 12560 && p.values[1] > payload_g + 1e-6) << p.values[0] << " g, " << p.values[1] << " g";
+  }
+  const auto holds = std::find_if(f.segments.begin(), f.segments.end(), [](const pareto::Segment& s) {
+    return s.from[0] <= 12560 && s.to[0] >= 12560;
+  });
+  ASSERT_NE(holds, f.segments.end());
+  EXPECT_EQ(holds->combination.substr(0, d->summary.design->label.size()), d->summary.design->label);
+}
+
 TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
   ParetoJobOptions o;
   o.objectives = "mass,flight-time,cost";
