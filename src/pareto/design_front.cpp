@@ -1238,7 +1238,7 @@ void Engine::finish(DesignFront& out) {
       limited_gaps_ > 0 || unresolved_regions_ > 0 || switches_out_of_time_) {
     part.partial = true;
     part.stopped_by = stats_.stopped_by == "time" || switches_out_of_time_ ? "time limit"
-                      : stats_.stopped_by == "progress"                     ? "stopped by the caller"
+                      : stats_.stopped_by == "progress"                     ? "caller"
                       : stats_.stopped_by == "points"                       ? "point cap"
                                                                             : "solver limit";
     std::vector<std::string> what;

@@ -86,6 +86,30 @@ TEST(ParetoCli, InfeasibleExitsThreeAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out / "front.json"));
 }
 
+TEST(ParetoCli, AFrontStoppedByItsTimeLimitIsPartialAndExitsFour) {
+  // The shipped finite front (1000 mAh steps) stopped at once: its points are printed, marked
+  // partial on the first line and in JSON, with what stopped it; the same front run to its end
+  // is complete with exit 0.
+  const auto dir = scratch_dir("pareto-");
+  auto r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --time-limit 1e-6");
+  EXPECT_EQ(r.status, 4) << r.err;
+  EXPECT_NE(r.out.substr(0, r.out.find('\n')).find("PARTIAL front"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("stopped by the time limit"), std::string::npos) << r.err;
+  r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --time-limit 1e-6 --format json");
+  EXPECT_EQ(r.status, 4) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "partial");
+  EXPECT_EQ(j["partial"]["stopped_by"], "time limit");
+  EXPECT_FALSE(j["partial"]["missing"].get<std::string>().empty());
+  EXPECT_FALSE(j["listing"]["complete"].get<bool>());
+  r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --format json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "front");
+  EXPECT_TRUE(j["listing"]["complete"].get<bool>());
+  EXPECT_EQ(j["listing"]["found"], 50);
+}
+
 TEST(ParetoCli, OutWritesTheThreeFilesOrNone) {
   const auto dir = scratch_dir("pareto-");
   const auto out = dir / "front";
