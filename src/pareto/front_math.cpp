@@ -208,14 +208,17 @@ int knee_index(const std::vector<Vec>& points) {
   // distinct extremes that is the plane through them; when extremes coincide (two objectives
   // optimal at one design) it is the plane through the distinct ones that faces the ideal most.
   std::vector<Vec> basis;
+  auto remove_projections = [&](Vec& v) {  // onto the orthonormal basis so far
+    for (const auto& b : basis) {
+      double dot = 0;
+      for (std::size_t k = 0; k < m; ++k) dot += v[k] * b[k];
+      for (std::size_t k = 0; k < m; ++k) v[k] -= dot * b[k];
+    }
+  };
   for (std::size_t i = 1; i < m; ++i) {
     Vec d(m);
     for (std::size_t k = 0; k < m; ++k) d[k] = ext[i][k] - ext[0][k];
-    for (const auto& b : basis) {
-      double dot = 0;
-      for (std::size_t k = 0; k < m; ++k) dot += d[k] * b[k];
-      for (std::size_t k = 0; k < m; ++k) d[k] -= dot * b[k];
-    }
+    remove_projections(d);
     double len = 0;
     for (double x : d) len += x * x;
     len = std::sqrt(len);
@@ -224,11 +227,7 @@ int knee_index(const std::vector<Vec>& points) {
     basis.push_back(d);
   }
   Vec n(m, 1.0);
-  for (const auto& b : basis) {
-    double dot = 0;
-    for (std::size_t k = 0; k < m; ++k) dot += n[k] * b[k];
-    for (std::size_t k = 0; k < m; ++k) n[k] -= dot * b[k];
-  }
+  remove_projections(n);
   double norm = 0;
   for (double x : n) norm += x * x;
   norm = std::sqrt(norm);
