@@ -127,7 +127,9 @@ Ranger::Walk Ranger::walk(const std::string& path, double from, int dir, double 
                           bool stop_when_chosen_wins) {
   Walk w;
   w.last = from;
-  const bool stepped = base_.capacity_step_mAh > 0;
+  // The exit is looked for at every step of the chosen capacity; a return only on the growing
+  // steps (a probe costs a branch-and-bound solve, and the return is a fact to report, not an end).
+  const bool stepped = base_.capacity_step_mAh > 0 && !stop_when_chosen_wins;
   auto same_cap = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
   // True when the probe at x ends the walk.
   auto stops = [&](double x) {

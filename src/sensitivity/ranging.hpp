@@ -54,8 +54,8 @@ struct RangeEnd {
   // there (it is then pushed out, not merely beaten).
   double chosen_objective = 0;
   // A value past `beyond`, inside the search window, where the chosen design wins again (the
-  // nearest one the walk found), when there is one: with stepped capacities the choice can
-  // leave and come back.
+  // first the outward steps from `beyond` find, not necessarily the first there is), when there
+  // is one: with stepped capacities the choice can leave and come back.
   std::optional<double> returns_at;
 };
 const char* to_string(RangeEnd::Reason r);
