@@ -1,4 +1,5 @@
 #include "jobs/design_job.hpp"
+#include "jobs/reproduce.hpp"
 
 #include <cmath>
 
@@ -343,6 +344,14 @@ std::string shell_quoted(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+std::string design_command(const std::string& file, const std::string& catalog_source, const std::string& catalog_dir,
+                           const std::vector<Override>& overrides) {
+  std::string command = "heliodrone design " + shell_quoted(file);
+  if (catalog_source == "--catalog") command += " --catalog " + shell_quoted(catalog_dir);
+  for (const auto& o : overrides) command += " --set " + shell_quoted(o.path + "=" + o.value);
+  return command;
 }
 
 }  // namespace heliodrone::jobs

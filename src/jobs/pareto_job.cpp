@@ -8,6 +8,7 @@
 #include "core/output_files.hpp"
 #include "formulation/field_section.hpp"
 #include "jobs/coupled_job.hpp"
+#include "jobs/reproduce.hpp"
 #include "pareto/front_report.hpp"
 #include "report/coupled_report.hpp"
 
@@ -60,11 +61,7 @@ json ParetoJobResult::to_json() const {
   if (!coupled) {
     const auto& f = design;
     out["optimised"] = to_string(f.optimised);
-    std::string prefix = "heliodrone design " + shell_quoted(file);
-    // A catalogue given on the command line is part of the point (the formulation alone would
-    // look for its own).
-    if (catalog_source == "--catalog") prefix += " --catalog " + shell_quoted(catalog_dir);
-    for (const auto& o : overrides) prefix += " --set " + shell_quoted(o.path + "=" + o.value);
+    const std::string prefix = design_command(file, catalog_source, catalog_dir, overrides);
     for (const auto& p : f.points) {
       json set = json::array();
       std::string command = prefix;

@@ -7,6 +7,7 @@
 #include "core/output_files.hpp"
 #include "jobs/coupled_job.hpp"
 #include "jobs/design_job.hpp"
+#include "jobs/reproduce.hpp"
 #include "report/sensitivity_plots.hpp"
 
 namespace heliodrone::jobs {
@@ -92,9 +93,7 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
     r.report.file = f.file;
     if (!r.coupled) {
       // Each constraint's objective_if_off re-runs as a design with that constraint switched off.
-      std::string prefix = "heliodrone design " + shell_quoted(f.file);
-      if (f.catalog_source == "--catalog") prefix += " --catalog " + shell_quoted(f.catalog_dir);
-      for (const auto& o : f.overrides) prefix += " --set " + shell_quoted(o.path + "=" + o.value);
+      const std::string prefix = design_command(f.file, f.catalog_source, f.catalog_dir, f.overrides);
       bool any = false;
       for (auto& c : r.report.constraints) {
         if (c.off_override.empty()) continue;
