@@ -182,7 +182,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
     for (int k = 0; k < g_profile; ++k) {
       const auto f = pareto::design_front(pb, objs, o);
       evaluations = f.stats.evaluations();
-      hv = f.hypervolume.value;
+      hv = f.hypervolume.points;
     }
     fmt::print("{}: {} fronts, {:.4f} s each, {} evaluations, hypervolume {:.10g}\n", name, g_profile,
                seconds_since(t0) / g_profile, evaluations, hv);
@@ -242,11 +242,11 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   fmt::print("  {:<28} {:>12} {:>10} {:>8} {:>10} {:>9}\n", "method", "evaluations", "seconds", "points", "hypervol.",
              "HV/ours");
   fmt::print("  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   ({} B&B solves, {} combinations on the front)\n",
-             "ours (epsilon-constraint)", budget, ours_s, front.points.size(), front.hypervolume.value, 1.0,
+             "ours (epsilon-constraint)", budget, ours_s, front.points.size(), front.hypervolume.points, 1.0,
              front.stats.solves, front.combinations);
   fmt::print("  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   (--hv-tolerance 1e-5: the same front sampled finer)\n",
              "ours, finer", tight.stats.evaluations(), tight_s, tight.points.size(), tight_hv,
-             tight_hv / front.hypervolume.value);
+             tight_hv / front.hypervolume.points);
   auto row = [&](const std::string& label, std::vector<PeerRun> runs, const std::vector<double>& paired = {}) {
     PeerRun mean;
     double worst = 0, best = 0;
@@ -263,8 +263,8 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
     fmt::print("  {:<28} {:>12.0f} {:>10.4f} {:>8.1f} {:>10.5g} {:>9.4f}   (over {} seeds: {:.4f} to {:.4f}; {:.4f} of ours, finer; "
                "time x{:.0f} ours)\n",
                label, mean.evaluations / n, mean.seconds / n, mean.points / n, mean.hv / n,
-               mean.hv / n / front.hypervolume.value, runs.size(), worst / front.hypervolume.value,
-               best / front.hypervolume.value, mean.hv / n / tight_hv, mean.seconds / n / ours_s);
+               mean.hv / n / front.hypervolume.points, runs.size(), worst / front.hypervolume.points,
+               best / front.hypervolume.points, mean.hv / n / tight_hv, mean.seconds / n / ours_s);
     if (!paired.empty()) {
       auto r = paired;
       std::sort(r.begin(), r.end());

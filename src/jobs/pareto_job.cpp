@@ -180,6 +180,10 @@ std::string ParetoJobResult::to_table() const {
     o += fmt::format("  method         epsilon-constraint: {} optimised; held: {}\n", to_string(design.optimised), held);
   }
   o += fmt::format("  hypervolume    {:.6g} (reference {}; {})\n", hv.value, ref, hv.by);
+  if (hv.counts_curves) {
+    o += fmt::format("                 counting the curves by their samples; the curves between them bring it to at most "
+                     "{:.6g}; the points alone {:.6g}\n", hv.upper, hv.points);
+  }
   const int knee = coupled ? coupled_front.knee : design.knee;
   auto point_values = [&](std::size_t i) {
     const auto& v = coupled ? coupled_front.points[i].values : design.points[i].values;

@@ -126,6 +126,7 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
   }
   out.hypervolume.value = pagmo_hypervolume(front_y, ref, &out.hypervolume.by);
   out.hypervolume.ours = hypervolume(front_y, ref);
+  out.hypervolume.points = out.hypervolume.upper = out.hypervolume.value;  // a finite set: no curves
   for (std::size_t j = 0; j < m; ++j) out.hypervolume.reference.push_back(from_min_form(objectives[j], ref[j]));
   out.knee = knee_index(front_y);
 

@@ -440,6 +440,7 @@ class Engine {
   void sweep_3d_regions(DesignFront& out);  // stepped capacities: exact
   void sweep_3d_grid(DesignFront& out);     // continuous capacities
   void finish(DesignFront& out);
+  void count_curves(DesignFront& out, const std::vector<Vec>& hv_points, const Vec& ref);
 
   bnb::Problem& pb_;
   std::vector<ParetoObjective> user_;
@@ -981,6 +982,7 @@ void Engine::finish(DesignFront& out) {
   }
   out.hypervolume.value = pagmo_hypervolume(hv_points, ref, &out.hypervolume.by);
   out.hypervolume.ours = hypervolume(hv_points, ref);
+  out.hypervolume.points = out.hypervolume.upper = out.hypervolume.value;
   for (std::size_t u = 0; u < m_; ++u) out.hypervolume.reference.push_back(from_min_form(user_[u], ref[u]));
   const int knee_all = knee_index(hv_points);
 
@@ -1169,6 +1171,7 @@ void Engine::finish(DesignFront& out) {
     }
     std::sort(out.switches.begin(), out.switches.end(),
               [](const SwitchPoint& a, const SwitchPoint& b) { return a.before.front() < b.before.front(); });
+    if (curves_) count_curves(out, hv_points, ref);
   }
 
   // Where the front ends: each objective's best over every design meeting the constraints.
@@ -1254,6 +1257,41 @@ void Engine::finish(DesignFront& out) {
   }
   stats_.seconds = elapsed();
   out.stats = stats_;
+}
+
+// The hypervolume with the curves (Hypervolume): every sample of a curve is a design optimal at
+// its limit, so the points with the samples dominate no more than the front does. Along the front
+// the best value of the optimised objective only improves as the other's limit relaxes, so
+// between two neighbouring designs the front lies inside the box they span: those boxes bound
+// what the samples leave out.
+void Engine::count_curves(DesignFront& out, const std::vector<Vec>& hv_points, const Vec& ref) {
+  std::vector<Vec> all = hv_points;
+  for (const auto& s : out.segments) {
+    if (!s.continuous) continue;
+    for (const auto& v : s.curve) {
+      Vec y(m_);
+      for (std::size_t u = 0; u < m_; ++u) y[u] = to_min_form(user_[u], v[u]);
+      all.push_back(y);
+    }
+  }
+  out.hypervolume.value = pagmo_hypervolume(all, ref, &out.hypervolume.by);
+  out.hypervolume.ours = hypervolume(all, ref);
+  // The non-dominated designs inside the reference, along the first objective.
+  std::vector<Vec> inside;
+  for (const auto& y : all) {
+    if (y[0] < ref[0] && y[1] < ref[1]) inside.push_back(y);
+  }
+  std::sort(inside.begin(), inside.end());
+  double boxes = 0, best1 = kInf;
+  const Vec* last = nullptr;
+  for (const auto& y : inside) {
+    if (y[1] >= best1) continue;
+    if (last) boxes += (y[0] - (*last)[0]) * ((*last)[1] - y[1]);
+    best1 = y[1];
+    last = &y;
+  }
+  out.hypervolume.upper = out.hypervolume.value + boxes;
+  out.hypervolume.counts_curves = true;
 }
 
 DesignFront Engine::run() {

@@ -129,11 +129,18 @@ struct FrontEnd {
   std::string reason;
 };
 
+// A two-objective front with curves (continuous stretches) dominates more than its points: the
+// value counts each curve by its samples (every one a design), and `upper` bounds what the curves
+// hold between them (each is monotone, so it lies inside the box two neighbouring samples span).
+// The exact measure of the front is in [value, upper]; without curves, value = upper = points.
 struct Hypervolume {
-  double value = 0;                // native units' product
+  double value = 0;                // native units' product: the points and the curves' samples
   std::vector<double> reference;   // native, user's order
   std::string by;                  // the algorithm
-  double ours = 0;                 // our exact code, for the record (equal to value)
+  double ours = 0;                 // our exact code on the same set, for the record (equal to value)
+  double points = 0;               // the points alone (what a point set of another method compares with)
+  double upper = 0;                // the curves' bound: value <= the front's measure <= upper
+  bool counts_curves = false;      // curves were counted (a 2-D front with continuous stretches)
 };
 
 enum class FrontStatus { kFront, kInfeasible, kFailed };

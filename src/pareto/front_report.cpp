@@ -81,7 +81,8 @@ ojson hypervolume_json(const std::vector<ParetoObjective>& objectives, const Hyp
     if (!u.empty()) unit += (unit.empty() ? "" : " x ") + u;
   }
   return {{"value", hv.value}, {"reference", values_json(objectives, hv.reference)}, {"unit", unit},
-          {"by", hv.by}, {"ours", hv.ours}};
+          {"by", hv.by}, {"ours", hv.ours}, {"points", hv.points}, {"upper", hv.upper},
+          {"counts_curves", hv.counts_curves}};
 }
 
 ojson ends_json(const std::vector<FrontEnd>& ends) {

@@ -349,7 +349,14 @@ void check_case(const Case& c, Tally& t) {
     EXPECT_NEAR(f.hypervolume.value, f.hypervolume.ours, 1e-10 * std::max(1.0, f.hypervolume.value)) << label;
     Vec ref;
     for (std::size_t j = 0; j < m; ++j) ref.push_back(to_min_form(c.objectives[j], f.hypervolume.reference[j]));
-    EXPECT_NEAR(pagmo_hypervolume(ours, ref), f.hypervolume.value, 1e-10 * std::max(1.0, f.hypervolume.value));
+    EXPECT_NEAR(pagmo_hypervolume(ours, ref), f.hypervolume.points, 1e-10 * std::max(1.0, f.hypervolume.value));
+    // Counting the curves: no less than the points, and every enumerated design lies in what the
+    // front dominates, so the grid's measure cannot pass the curves' bound.
+    EXPECT_EQ(f.hypervolume.counts_curves, m == 2 && !f.finite) << label;
+    EXPECT_GE(f.hypervolume.value, f.hypervolume.points * (1 - 1e-12)) << label;
+    if (f.hypervolume.counts_curves) {
+      EXPECT_LE(hypervolume(brute.y, ref), f.hypervolume.upper * (1 + 1e-5)) << label;  // certified leaves: their gap
+    }
 
     // Switch points: on each side, enumeration's winner is the combination the switch names.
     t.segments_seen += static_cast<int>(f.segments.size());

@@ -237,6 +237,39 @@ TEST(ParetoJob, APayloadFrontOnSteppedCapacitiesIsMadeOfCurves) {
   EXPECT_EQ(holds->combination.substr(0, d->summary.design->label.size()), d->summary.design->label);
 }
 
+TEST(ParetoJob, TheHypervolumeCountsTheCurves) {
+  // Each sampling's [value, upper] holds the front's measure, so a coarse and a fine sampling of
+  // the same curves must overlap, the fine one inside a narrower bracket; a stepped front without
+  // curves is its points.
+  ParetoJobOptions o;
+  o.objectives = "mass,payload";
+  auto coarse = run_pareto(k40, {}, o);
+  o.front.max_points = 300;
+  o.front.hv_tolerance = 1e-6;
+  auto fine = run_pareto(k40, {}, o);
+  ASSERT_TRUE(coarse && coarse->call.ok && fine && fine->call.ok);
+  const auto& a = coarse->design.hypervolume;
+  const auto& b = fine->design.hypervolume;
+  ASSERT_EQ(a.reference, b.reference);
+  EXPECT_TRUE(a.counts_curves);
+  EXPECT_GT(a.value, a.points * (1 + 1e-6)) << "the curves dominate more than their points";
+  EXPECT_GE(a.upper, a.value);
+  EXPECT_NEAR(a.value, a.ours, 1e-9 * a.value);
+  EXPECT_LE(b.value, a.upper * (1 + 1e-12));
+  EXPECT_LE(a.value, b.upper * (1 + 1e-12));
+  EXPECT_GE(b.value, a.value * (1 - 1e-12));
+  EXPECT_LT(b.upper - b.value, 0.5 * (a.upper - a.value));
+  EXPECT_LT((a.upper - a.value) / a.value, 0.05);
+  o = {};
+  o.objectives = "mass,flight-time";
+  auto stepped = run_pareto(k40, {}, o);
+  ASSERT_TRUE(stepped && stepped->call.ok);
+  const auto& h = stepped->design.hypervolume;
+  EXPECT_FALSE(h.counts_curves);
+  EXPECT_EQ(h.value, h.points);
+  EXPECT_EQ(h.upper, h.points);
+}
+
 TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
   ParetoJobOptions o;
   o.objectives = "mass,flight-time,cost";
