@@ -180,7 +180,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
     long evaluations = 0;
     double hv = 0;
     for (int k = 0; k < g_profile; ++k) {
-      const auto f = pareto::design_front(pb, objs, o);
+      const auto f = pareto::design_front(pb, objs, o).value();
       evaluations = f.stats.evaluations();
       hv = f.hypervolume.points;
     }
@@ -194,7 +194,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   std::vector<double> times;
   for (int k = 0; k < 5; ++k) {
     const auto t0 = Clock::now();
-    front = pareto::design_front(pb, objs, o);
+    front = pareto::design_front(pb, objs, o).value();
     times.push_back(seconds_since(t0));
   }
   std::sort(times.begin(), times.end());
@@ -224,7 +224,7 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   fine.hv_tolerance = 1e-5;
   fine.max_points = 2000;
   const auto t1 = Clock::now();
-  const auto tight = pareto::design_front(pb, objs, fine);
+  const auto tight = pareto::design_front(pb, objs, fine).value();
   const double tight_s = seconds_since(t1);
   const double tight_hv = pareto::pagmo_hypervolume(
       [&] {

@@ -300,7 +300,7 @@ json CaseRunner::run_design(std::size_t case_id) {
   }
   if (auto s = (*job)->set_parameters(p); !s) return {{"status", "error"}, {"message", s.error().to_string()}};
   const auto r = (*job)->run(design_options_);
-  if (!r.call.ok) return {{"status", "error"}, {"message", r.call.message}};
+  if (!r.call) return {{"status", "error"}, {"message", r.call.message()}};
   const auto& s = r.summary;
   rec["status"] = bnb::to_string(s.status);
   rec["message"] = s.message;
@@ -341,7 +341,9 @@ json CaseRunner::run_coupled(std::size_t case_id) {
   if (!catalog && (f->coupled.value_or(CoupledSpec{}).sizing == CoupledSizing::kDesign || f->needs_catalog())) {
     return {{"status", "error"}, {"message", "this case needs the catalogue, which the base formulation does not"}};
   }
-  const auto r = jobs::run_coupled(*f, catalog, o);
+  const auto ran = jobs::run_coupled(*f, catalog, o);
+  if (!ran) return {{"status", "failed"}, {"message", ran.error().to_string()}};
+  const jobs::CoupledJobResult& r = *ran;
   json rec;
   rec["status"] = jobs::to_string(r.status);
   rec["message"] = r.message;

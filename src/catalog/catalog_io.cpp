@@ -575,7 +575,7 @@ Status write_catalog(const Catalog& catalog, const std::string& directory) {
   } catch (const HeliodroneError& e) {
     return e.error();
   }
-  return Status::ok();
+  return Status::success();
 }
 
 }  // namespace heliodrone

@@ -39,7 +39,7 @@ std::string duration_text(double s) {
 
 int fail(const Error& e, bool quiet) {
   if (!quiet) std::cerr << "heliodrone: " << e.to_string() << "\n";
-  return e.code == ErrorCode::kInvalidInput ? kExitBadInput : kExitFailure;
+  return exit_status(e.code);
 }
 
 void parse_shard(const std::string& text, batch::BatchOptions& o) {
@@ -130,7 +130,7 @@ int run_batch_command(const BatchArgs& a) {
   }
   std::cout << std::flush;
   OutputFiles::release_signals();  // stopped by a signal: now end by it (130 for SIGINT)
-  return r->summary.limited() > 0 ? kExitPartial : kExitOk;
+  return exit_status(r->summary.limited() > 0 ? Outcome::kPartial : Outcome::kDone);
 }
 
 CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {

@@ -8,14 +8,31 @@
 
 #include <CLI/CLI.hpp>
 
+#include "../core/error.hpp"
+
 namespace heliodrone::cli {
 
-// Exit statuses shared by every command.
+// Exit statuses shared by every command (README "Exit status").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;     // a solver or I/O failure (a file not read or written)
 inline constexpr int kExitBadInput = 2;    // a file, option or value was refused
 inline constexpr int kExitInfeasible = 3;  // the problem has no solution
 inline constexpr int kExitPartial = 4;     // a result stopped before its end (time, node or point limit)
+
+// The one table from how a call ended to the exit status.
+constexpr int exit_status(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kDone: return kExitOk;
+    case Outcome::kPartial: return kExitPartial;
+    case Outcome::kInfeasible: return kExitInfeasible;
+    case Outcome::kInvalidInput: return kExitBadInput;
+    case Outcome::kFailed: return kExitFailure;
+  }
+  return kExitFailure;
+}
+inline int exit_status(ErrorCode code) { return exit_status(outcome_of(code)); }
+// Prints "heliodrone: <error>" to stderr and returns its exit status.
+int report_error(const Error& error);
 
 // Adds a subcommand to `app` and returns the function that runs it after parsing. The runner
 // returns an exit status; a HeliodroneError it throws is printed and mapped to a status.

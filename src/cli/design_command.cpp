@@ -56,15 +56,17 @@ int run_coupled(const Formulation& f, const DesignArgs& args) {
   std::optional<Catalog> catalog;
   if (spec.sizing == CoupledSizing::kDesign || f.needs_catalog()) {
     auto c = load_catalog(f.catalog_dir, f.catalog_source);
-    if (!c) throw HeliodroneError(c.error());
+    if (!c) return report_error(c.error());
     catalog = std::move(*c);
   }
-  const auto result = jobs::run_coupled(f, catalog ? &*catalog : nullptr, co);
+  const auto ran = jobs::run_coupled(f, catalog ? &*catalog : nullptr, co);
   if (tty) std::cerr << "\n";
+  if (!ran) return report_error(ran.error());
+  const jobs::CoupledJobResult& result = *ran;
   if (result.status != jobs::CoupledStatus::kDesign) {
     std::cout << (args.format == "json" ? result.to_json().dump(2) + "\n" : result.to_table());
     std::cerr << "heliodrone: " << jobs::to_string(result.status) << ": " << result.message << "\n";
-    return result.exit_status();
+    return exit_status(result.outcome());
   }
   std::vector<std::string> written;
   if (!args.out_dir.empty()) {
@@ -93,30 +95,34 @@ int run_design(DesignArgs args) {
   std::vector<Override> overrides;
   for (const auto& s : args.sets) {
     auto o = parse_override(s);
-    if (!o) throw HeliodroneError(o.error());
+    if (!o) return report_error(o.error());
     overrides.push_back(*o);
   }
   auto f = load_formulation(args.formulation, overrides);
-  if (!f) throw HeliodroneError(f.error());
+  if (!f) return report_error(f.error());
   if (!args.catalog_dir.empty()) {
     f->catalog_dir = args.catalog_dir;
     f->catalog_source = "--catalog";
   }
   if (f->field) return run_coupled(*f, args);
   if (!f->design) {
-    throw_input_error(SourcePos{args.formulation, 0, 0, "design"}, "the formulation has no [design] section");
+    return report_error(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section",
+                              SourcePos{args.formulation, 0, 0, "design"}});
   }
   if (!args.out_dir.empty() || args.no_joint || !args.joint_objective.empty() || args.max_drones > 0 ||
       !args.drawing.empty()) {
-    throw_input_error(SourcePos{args.formulation, 0, 0, ""},
-                      "--out, --no-joint, --joint-objective, --max-drones and --drawing are for the coupled job (a "
-                      "formulation with [field]/[path])");
+    return report_error(Error{ErrorCode::kInvalidInput,
+                              "--out, --no-joint, --joint-objective, --max-drones and --drawing are for the coupled "
+                              "job (a formulation with [field]/[path])",
+                              SourcePos{args.formulation, 0, 0, ""}});
   }
-  if (auto why = args.design.validate(); !why.empty()) throw_input_error(SourcePos{"(options)", 0, 0, ""}, why);
+  if (auto why = args.design.validate(); !why.empty()) {
+    return report_error(Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}});
+  }
   auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
-  if (!catalog) throw HeliodroneError(catalog.error());
+  if (!catalog) return report_error(catalog.error());
   auto job = jobs::DesignJob::create(*f, *catalog);
-  if (!job) throw HeliodroneError(job.error());
+  if (!job) return report_error(job.error());
   args.design.explain = !args.no_explain;
   const bool tty = isatty(fileno(stderr));
   if (tty) {
@@ -129,12 +135,9 @@ int run_design(DesignArgs args) {
   }
   const auto r = job->run(args.design);
   if (tty && r.summary.seconds_total >= 0.5) std::cerr << "\n";
-  if (!r.call.ok) {
-    std::cerr << "heliodrone: " << r.call.message << "\n";
-    return r.call.message.find("not built") != std::string::npos ? kExitFailure : kExitBadInput;
-  }
+  if (!r.call) return report_error(r.call.error());
   std::cout << (args.format == "json" ? r.to_json().dump(2) + "\n" : r.to_table());
-  return r.exit_status();
+  return exit_status(r.outcome());
 }
 
 CommandRegistration reg(20, [](CLI::App& app) -> std::function<int()> {

@@ -23,6 +23,11 @@ std::vector<RegisteredCommand>& registered_commands() {
   return commands;
 }
 
+int report_error(const Error& error) {
+  std::cerr << "heliodrone: " << error.to_string() << "\n";
+  return exit_status(error.code);
+}
+
 std::string default_data_root() {
   namespace fs = std::filesystem;
   if (fs::exists("catalog/motors.csv") && fs::exists("formulations")) return ".";
@@ -89,17 +94,8 @@ int main(int argc, char** argv) {
       try {
         return runner();
       } catch (const heliodrone::HeliodroneError& e) {
-        std::cerr << "heliodrone: " << e.error().to_string() << "\n";
-        // The README's table: 2 bad input, 3 infeasible, 1 a file that cannot be read or written
-        // (kIo), a solver failure or a bug.
-        switch (e.error().code) {
-          case heliodrone::ErrorCode::kInvalidInput: return kExitBadInput;
-          case heliodrone::ErrorCode::kInfeasible: return kExitInfeasible;
-          case heliodrone::ErrorCode::kIo:
-          case heliodrone::ErrorCode::kSolverFailure:
-          case heliodrone::ErrorCode::kInternal: return kExitFailure;
-        }
-        return kExitFailure;
+        // A command's own code (an entry point returns its errors; this is the safety net).
+        return report_error(e.error());
       } catch (const std::exception& e) {
         std::cerr << "heliodrone: internal error: " << e.what() << "\n";
         return kExitFailure;

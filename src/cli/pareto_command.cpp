@@ -115,17 +115,14 @@ int run_pareto_command(ParetoArgs args) {
   }
   auto r = jobs::run_pareto(args.formulation, overrides, args.job, args.catalog_dir);
   if (tty) std::cerr << "\r" << std::string(100, ' ') << "\r" << std::flush;
-  if (!r) throw HeliodroneError(r.error());
-  if (!r->call.ok) {
-    std::cerr << "heliodrone: " << r->call.message << "\n";
-    return kExitBadInput;
-  }
+  if (!r) return report_error(r.error());
+  if (!r->call) return report_error(r->call.error());
   if (r->status() != pareto::FrontStatus::kFront) {
     // No front: say why; no files.
     std::cout << (args.format == "json" ? r->to_json().dump(2) + "\n" : args.format == "csv" ? r->to_csv() : r->to_table());
     std::cerr << "heliodrone: " << pareto::to_string(r->status()) << ": "
               << (r->coupled ? r->coupled_front.message : r->design.message) << "\n";
-    return r->exit_status();
+    return exit_status(r->outcome());
   }
   std::vector<std::string> written;
   if (!args.out_dir.empty()) {
@@ -152,9 +149,8 @@ int run_pareto_command(ParetoArgs args) {
   if (r->partial()) {
     std::cerr << "heliodrone: partial front: stopped by the " << r->design.partial.stopped_by << " (missing "
               << r->design.partial.missing << ")\n";
-    return kExitPartial;
   }
-  return kExitOk;
+  return exit_status(r->outcome());
 }
 
 CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {

@@ -100,7 +100,9 @@ int run(const PathOptions& o) {
   po.mirror_area_m2 = o.mirror_area_m2;
   if (!o.sweep.empty()) po.sweep_devices = parse_range(o.sweep);
   po.record_timeline = !o.svg_file.empty() || !o.timeline_file.empty();
-  const auto r = jobs::run_path_job(*loaded, po);
+  const auto ran = jobs::run_path_job(*loaded, po);
+  if (!ran) return report_error(ran.error());
+  const jobs::PathJobResult& r = *ran;
   if (r.run) {
     if (!o.svg_file.empty()) {
       PathSvgOptions so;

@@ -36,7 +36,9 @@ int run(const SweepOptions& options) {
   jobs::SweepJobOptions so;
   so.targets_min = options.targets;
   so.curve = options.curve;
-  const auto r = jobs::run_sweep_job(f, catalog ? &*catalog : nullptr, so);
+  const auto ran = jobs::run_sweep_job(f, catalog ? &*catalog : nullptr, so);
+  if (!ran) return report_error(ran.error());
+  const jobs::SweepJobResult& r = *ran;
   if (options.format == "json") {
     std::cout << r.to_json().dump(2) << "\n";
   } else if (options.format == "csv") {

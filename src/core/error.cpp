@@ -10,9 +10,33 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::kIo: return "i/o error";
     case ErrorCode::kInfeasible: return "infeasible";
     case ErrorCode::kSolverFailure: return "solver failure";
+    case ErrorCode::kUnavailable: return "not built";
     case ErrorCode::kInternal: return "internal error";
   }
   return "unknown error";
+}
+
+const char* to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kDone: return "done";
+    case Outcome::kPartial: return "partial";
+    case Outcome::kInfeasible: return "infeasible";
+    case Outcome::kInvalidInput: return "invalid input";
+    case Outcome::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+Outcome outcome_of(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidInput: return Outcome::kInvalidInput;
+    case ErrorCode::kInfeasible: return Outcome::kInfeasible;
+    case ErrorCode::kIo:
+    case ErrorCode::kSolverFailure:
+    case ErrorCode::kUnavailable:
+    case ErrorCode::kInternal: return Outcome::kFailed;
+  }
+  return Outcome::kFailed;
 }
 
 std::string SourcePos::to_string() const {

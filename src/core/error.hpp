@@ -11,10 +11,24 @@ enum class ErrorCode {
   kIo,            // a file could not be read or written
   kInfeasible,    // the problem has no solution (not a failure of the call)
   kSolverFailure, // a numerical solver could not finish
+  kUnavailable,   // asked for something this build leaves out (e.g. the Bonmin solver)
   kInternal,      // a bug
 };
 
 const char* to_string(ErrorCode code);
+
+// How a call ended, the one list every job reports (its result's outcome(), or the code of the
+// Error it returns) and the command line maps to exit statuses (cli/exit_status.cpp).
+enum class Outcome {
+  kDone,          // a result
+  kPartial,       // a result stopped before its end (time, node or point limit): not final
+  kInfeasible,    // the problem has no solution
+  kInvalidInput,  // a file, option or value was refused
+  kFailed,        // a solver, I/O or internal failure, or a limit reached with no result
+};
+
+const char* to_string(Outcome outcome);
+Outcome outcome_of(ErrorCode code);
 
 // A position in an input: file, 1-based line and column (0 when unknown), and the field or key.
 struct SourcePos {

@@ -3,6 +3,9 @@
 // switch at C++23 is mechanical.
 
 #include <cassert>
+#include <exception>
+#include <new>
+#include <string>
 #include <utility>
 #include <variant>
 
@@ -40,20 +43,42 @@ class [[nodiscard]] Expected {
   std::variant<T, Error> state_;
 };
 
-// Expected<void>: success or an Error.
+// Expected<void>: success or an Error. A job's result holds one as `call` (whether the call ran,
+// apart from what it found: HiGHS's call status beside its model status).
 class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(Error error) : error_(std::move(error)), ok_(false) {}
-  static Status ok() { return {}; }
+  static Status success() { return {}; }
+  bool ok() const { return ok_; }
   bool has_value() const { return ok_; }
   explicit operator bool() const { return ok_; }
   const Error& error() const { return error_; }
+  // The error's message, "" on success.
+  const std::string& message() const { return error_.message; }
 
  private:
   Error error_;
   bool ok_ = true;
 };
+
+// An Error of `code` with a message and no position (an option, not a file, was wrong).
+inline Error make_error(ErrorCode code, std::string message) { return Error{code, std::move(message), {}}; }
+
+// Runs `f`, which returns an Expected, and turns a HeliodroneError or another exception escaping
+// it into the Error it returns: an entry point never throws to its caller.
+template <class F>
+auto guarded(F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const HeliodroneError& e) {
+    return e.error();
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInternal, "out of memory");
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::kInternal, e.what());
+  }
+}
 
 // Runs `f` and turns a HeliodroneError it throws into an Expected holding that Error.
 template <class F>

@@ -61,13 +61,13 @@ const char* to_string(CoupledStatus s) {
   return "?";
 }
 
-int CoupledJobResult::exit_status() const {
+Outcome CoupledJobResult::outcome() const {
   switch (status) {
-    case CoupledStatus::kDesign: return 0;
-    case CoupledStatus::kInfeasible: return 3;
-    case CoupledStatus::kFailed: return 1;
+    case CoupledStatus::kDesign: return Outcome::kDone;
+    case CoupledStatus::kInfeasible: return Outcome::kInfeasible;
+    case CoupledStatus::kFailed: return Outcome::kFailed;
   }
-  return 1;
+  return Outcome::kFailed;
 }
 
 nlohmann::ordered_json CoupledJobResult::to_json() const {
@@ -127,7 +127,9 @@ Expected<std::vector<std::string>> CoupledJobResult::write_outputs(const std::st
   return written;
 }
 
-CoupledJobResult run_coupled(const Formulation& f, const Catalog* catalog, const CoupledJobOptions& o) {
+namespace {
+
+CoupledJobResult run_unguarded(const Formulation& f, const Catalog* catalog, const CoupledJobOptions& o) {
   if (!f.field) {
     throw HeliodroneError(Error{ErrorCode::kInvalidInput, "the coupled job needs [field] and [path] sections",
                                 SourcePos{f.file, 0, 0, ""}});
@@ -186,11 +188,17 @@ CoupledJobResult run_coupled(const Formulation& f, const Catalog* catalog, const
   return result;
 }
 
+}  // namespace
+
+Expected<CoupledJobResult> run_coupled(const Formulation& f, const Catalog* catalog, const CoupledJobOptions& o) {
+  return guarded([&]() -> Expected<CoupledJobResult> { return run_unguarded(f, catalog, o); });
+}
+
 Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,
                                        const CoupledJobOptions& options, const std::string& catalog_dir) {
-  return capture([&]() -> CoupledJobResult {
+  return guarded([&]() -> Expected<CoupledJobResult> {
     auto f = load_formulation(formulation_path, overrides);
-    if (!f) throw HeliodroneError(f.error());
+    if (!f) return f.error();
     if (!catalog_dir.empty()) {
       f->catalog_dir = catalog_dir;
       f->catalog_source = "--catalog";
@@ -199,7 +207,7 @@ Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, cons
     std::optional<Catalog> catalog;
     if (spec.sizing == CoupledSizing::kDesign || f->needs_catalog()) {
       auto c = load_catalog(f->catalog_dir, f->catalog_source);
-      if (!c) throw HeliodroneError(c.error());
+      if (!c) return c.error();
       catalog = std::move(*c);
     }
     return run_coupled(*f, catalog ? &*catalog : nullptr, options);

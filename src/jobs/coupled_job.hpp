@@ -42,7 +42,7 @@ struct CoupledJobResult {
   std::string catalog_dir, catalog_source;
   std::vector<DefaultUsed> defaults;
 
-  int exit_status() const;  // 0 design, 3 infeasible, 1 failed
+  Outcome outcome() const;  // kDone a design, kInfeasible, kFailed
   nlohmann::ordered_json to_json() const;
   std::string to_table() const;
   // design.json, path.svg, timeline.csv, hover-time.svg, field-path.svg (with their gnuplot data
@@ -57,8 +57,8 @@ std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation, c
                                                const Catalog* catalog, const CoupledJobOptions& options);
 
 // `catalog` is needed when [coupled] sizing = "design" (or the sweep names catalogue parts);
-// it may be null otherwise. Bad input throws HeliodroneError (kInvalidInput).
-CoupledJobResult run_coupled(const Formulation& formulation, const Catalog* catalog, const CoupledJobOptions& options);
+// it may be null otherwise. Bad input is an Error (kInvalidInput); never throws.
+Expected<CoupledJobResult> run_coupled(const Formulation& formulation, const Catalog* catalog, const CoupledJobOptions& options);
 
 // Loads the formulation (with overrides) and the catalogue it needs, then runs.
 Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,

@@ -41,11 +41,11 @@ std::string DesignJobOptions::validate() const {
   return "";
 }
 
-int DesignJobResult::exit_status() const {
-  if (!call.ok) return 2;
-  if (has_design()) return 0;
-  if (summary.status == bnb::SolveStatus::kInfeasible) return 3;
-  return 1;
+Outcome DesignJobResult::outcome() const {
+  if (!call) return outcome_of(call.error().code);
+  if (has_design()) return Outcome::kDone;
+  if (summary.status == bnb::SolveStatus::kInfeasible) return Outcome::kInfeasible;
+  return Outcome::kFailed;
 }
 
 json design_json(const bnb::DesignRecord& d) {
@@ -95,9 +95,9 @@ json design_json(const bnb::DesignRecord& d) {
 
 json DesignJobResult::to_json() const {
   json out;
-  out["call"] = {{"status", call.ok ? "ok" : "error"}, {"message", call.message}};
-  out["status"] = call.ok ? json(bnb::to_string(summary.status)) : json(nullptr);
-  out["message"] = call.ok ? summary.message : call.message;
+  out["call"] = {{"status", call.ok() ? "ok" : "error"}, {"message", call.message()}};
+  out["status"] = call.ok() ? json(bnb::to_string(summary.status)) : json(nullptr);
+  out["message"] = call.ok() ? summary.message : call.message();
   json over = json::object();
   for (const auto& o : overrides) over[o.path] = o.value;
   json params = json::object();
@@ -160,7 +160,7 @@ json DesignJobResult::to_json() const {
 
 std::string DesignJobResult::to_table() const {
   std::string o;
-  if (!call.ok) return fmt::format("{}: not run: {}\n", name, call.message);
+  if (!call) return fmt::format("{}: not run: {}\n", name, call.message());
   const auto& s = summary;
   o += fmt::format("{}: {} {} -> {}\n", name, sense_of(objective), to_string(objective), bnb::to_string(s.status));
   o += fmt::format("  catalogue      {} ({})\n", catalog_dir, catalog_source);
@@ -210,7 +210,7 @@ std::string DesignJobResult::to_table() const {
                          e.design.label, e.design.capacity_mAh, fmt::join(e.excluded_by, ", "),
                          e.jointly ? " (together; none alone)" : "");
       }
-    } else if (call.ok) {
+    } else if (call.ok()) {
       o += "  no better design was excluded by a constraint: the objective alone decided\n";
     }
   } else {
@@ -272,9 +272,18 @@ DesignJobResult DesignJob::run(const DesignJobOptions& options) const {
   r.overrides = f.overrides;
   r.parameters = parameters_;
   if (auto why = options.validate(); !why.empty()) {
-    r.call = {false, why};
+    r.call = make_error(ErrorCode::kInvalidInput, why);
     return r;
   }
+  const Status ran = guarded([&]() -> Status {
+    solve(options, r);
+    return Status::success();
+  });
+  if (!ran) r.call = ran;
+  return r;
+}
+
+void DesignJob::solve(const DesignJobOptions& options, DesignJobResult& r) const {
   bnb::SolverOptions so;
   so.solver = options.solver == "enumerate" ? bnb::SolverKind::kEnumerate : bnb::SolverKind::kBranchAndBound;
   so.nlp = options.nlp;
@@ -289,13 +298,13 @@ DesignJobResult DesignJob::run(const DesignJobOptions& options) const {
   if (options.solver == "bonmin") {
 #if defined(HELIODRONE_HAVE_BONMIN) && defined(HELIODRONE_HAVE_BONMIN_SOLVER)
     if (options.top > 1) {
-      r.call = {false, "--top lists the N best designs by branch-and-bound or enumeration; Bonmin gives one"};
-      return r;
+      r.call = make_error(ErrorCode::kInvalidInput, "--top lists the N best designs by branch-and-bound or enumeration; Bonmin gives one");
+      return;
     }
     if (!problem_.closed_form()) {
       // Bonmin's model is the thesis's closed form (bonmin/bonmin_solver.cpp): it would solve
       // another problem than the one the formulation states.
-      r.call = {false, fmt::format("solver bonmin flies only the thesis models ([physics] propulsion = \"thesis\", "
+      r.call = make_error(ErrorCode::kInvalidInput, fmt::format("solver bonmin flies only the thesis models ([physics] propulsion = \"thesis\", "
                                    "[design.batteries] model = \"thesis\", no avionics_w) and hover constraints "
                                    "(no take-off, wind or gust constraint); this problem flies {}: use bnb or enumerate",
                                    fmt::format("propulsion {}, battery {}{}{}",
@@ -304,13 +313,13 @@ DesignJobResult DesignJob::run(const DesignJobOptions& options) const {
                                                problem_.flight_model().extra_power_w() > 0 ? ", avionics" : "",
                                                problem_.parameters().limits.any_beyond_hover()
                                                    ? ", constraints beyond hover"
-                                                   : ""))};
-      return r;
+                                                   : "")));
+      return;
     }
     r.summary = bnb::solve_with_bonmin(problem_, so);
 #else
-    r.call = {false, "Bonmin support is not built into this program (solver bonmin)"};
-    return r;
+    r.call = make_error(ErrorCode::kUnavailable, "Bonmin support is not built into this program (solver bonmin)");
+    return;
 #endif
   } else {
     r.summary = bnb::solve(problem_, so);
@@ -322,22 +331,23 @@ DesignJobResult DesignJob::run(const DesignJobOptions& options) const {
       r.relaxations = bnb::infeasibility_relaxations(problem_, so);
     }
   }
-  return r;
 }
 
 Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const DesignJobOptions& options, const std::string& catalog_dir) {
-  auto f = load_formulation(formulation_path, overrides);
-  if (!f) return f.error();
-  if (!catalog_dir.empty()) {
-    f->catalog_dir = catalog_dir;
-    f->catalog_source = "--catalog";
-  }
-  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
-  if (!catalog) return catalog.error();
-  auto job = DesignJob::create(*f, *catalog);
-  if (!job) return job.error();
-  return job->run(options);
+  return guarded([&]() -> Expected<DesignJobResult> {
+    auto f = load_formulation(formulation_path, overrides);
+    if (!f) return f.error();
+    if (!catalog_dir.empty()) {
+      f->catalog_dir = catalog_dir;
+      f->catalog_source = "--catalog";
+    }
+    auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
+    if (!catalog) return catalog.error();
+    auto job = DesignJob::create(*f, *catalog);
+    if (!job) return job.error();
+    return job->run(options);
+  });
 }
 
 std::string shell_quoted(const std::string& s) {

@@ -51,15 +51,11 @@ struct DesignJobOptions {
   std::string validate() const;
 };
 
-// Whether the call ran, apart from what it found (HiGHS's two statuses): a bad option or a
-// solver that is not built is a call error; optimal, infeasible and limit are model outcomes.
-struct CallStatus {
-  bool ok = true;
-  std::string message;
-};
-
 struct DesignJobResult {
-  CallStatus call;
+  // Whether the call ran, apart from what it found (HiGHS's two statuses): a bad option
+  // (kInvalidInput) or a solver this build leaves out (kUnavailable) is a call error; optimal,
+  // infeasible and limit are the summary's.
+  Status call;
   std::string name, file;               // formulation
   std::string catalog_dir, catalog_source;
   DesignObjective objective = DesignObjective::kMaxFlightTime;
@@ -73,8 +69,9 @@ struct DesignJobResult {
   std::vector<std::pair<std::string, double>> parameters;  // set on the built problem since
 
   bool has_design() const { return summary.design.has_value(); }
-  // 0 a design, 3 infeasible, 1 solver failure or limit without a design, 2 a call error.
-  int exit_status() const;
+  // kDone with a design, kInfeasible, kFailed (solver failure, or a limit with no design), or
+  // the call error's.
+  Outcome outcome() const;
   nlohmann::ordered_json to_json() const;
   std::string to_table() const;
 };
@@ -87,6 +84,7 @@ class DesignJob {
   // Builds the problem from the formulation's [design] and the catalogue (once).
   static Expected<DesignJob> create(const Formulation& formulation, const Catalog& catalog);
 
+  // Never throws: a refused option or a failure inside the solve is the result's `call`.
   DesignJobResult run(const DesignJobOptions& options) const;
   // Re-solve with one number changed (formulation key path; model/parameters.hpp lists them).
   Status set_parameter(std::string_view key_path, double value);
@@ -96,6 +94,7 @@ class DesignJob {
 
  private:
   DesignJob(Formulation f, bnb::Problem p) : formulation_(std::move(f)), problem_(std::move(p)) {}
+  void solve(const DesignJobOptions& options, DesignJobResult& r) const;
   Formulation formulation_;
   bnb::Problem problem_;
   std::vector<std::pair<std::string, double>> parameters_;

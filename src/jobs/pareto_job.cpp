@@ -30,22 +30,22 @@ std::string value_text(ParetoObjective o, double v) {
 
 }  // namespace
 
-int ParetoJobResult::exit_status() const {
-  if (!call.ok) return 2;
+Outcome ParetoJobResult::outcome() const {
+  if (!call) return outcome_of(call.error().code);
   switch (status()) {
-    case pareto::FrontStatus::kFront: return partial() ? 4 : 0;
-    case pareto::FrontStatus::kInfeasible: return 3;
-    case pareto::FrontStatus::kFailed: return 1;
+    case pareto::FrontStatus::kFront: return partial() ? Outcome::kPartial : Outcome::kDone;
+    case pareto::FrontStatus::kInfeasible: return Outcome::kInfeasible;
+    case pareto::FrontStatus::kFailed: return Outcome::kFailed;
   }
-  return 1;
+  return Outcome::kFailed;
 }
 
 json ParetoJobResult::to_json() const {
   json out;
-  out["call"] = {{"status", call.ok ? "ok" : "error"}, {"message", call.message}};
-  if (!call.ok) {
+  out["call"] = {{"status", call.ok() ? "ok" : "error"}, {"message", call.message()}};
+  if (!call) {
     out["status"] = nullptr;
-    out["message"] = call.message;
+    out["message"] = call.message();
     return out;
   }
   out["status"] = partial() ? "partial" : pareto::to_string(status());
@@ -132,7 +132,7 @@ json ParetoJobResult::to_json() const {
 }
 
 std::string ParetoJobResult::to_table() const {
-  if (!call.ok) return fmt::format("{}: not run: {}\n", name, call.message);
+  if (!call) return fmt::format("{}: not run: {}\n", name, call.message());
   std::string o;
   std::string names;
   for (auto x : objectives) {
@@ -259,7 +259,7 @@ std::string ParetoJobResult::to_csv() const {
     const std::string u = unit_of(x);
     o += "," + pareto::csv_field(u.empty() ? std::string(to_string(x)) : fmt::format("{}_{}", to_string(x), u));
   }
-  if (!call.ok || status() != pareto::FrontStatus::kFront) return o + "\n";
+  if (!call || status() != pareto::FrontStatus::kFront) return o + "\n";
   if (!coupled) {
     o += ",combination,motor,propeller,esc,battery,cells,rotors,devices,capacity_mAh,extra_payload_g,status,gap\n";
     for (std::size_t i = 0; i < design.points.size(); ++i) {
@@ -288,7 +288,7 @@ std::string ParetoJobResult::to_csv() const {
 }
 
 Expected<std::vector<std::string>> ParetoJobResult::write_outputs(const std::string& dir) const {
-  if (!call.ok || status() != pareto::FrontStatus::kFront) {
+  if (!call || status() != pareto::FrontStatus::kFront) {
     return Error{ErrorCode::kInvalidInput, "no front to write", SourcePos{dir, 0, 0, ""}};
   }
   return capture([&]() -> std::vector<std::string> {
@@ -331,28 +331,30 @@ Expected<std::vector<std::string>> ParetoJobResult::write_outputs(const std::str
   });
 }
 
-ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const ParetoJobOptions& o) {
-  ParetoJobResult r;
+namespace {
+
+void run_front(const Formulation& f, const Catalog* catalog, const ParetoJobOptions& o, ParetoJobResult& r) {
   r.name = f.name;
   r.file = f.file;
   r.defaults = f.defaults;
   r.overrides = f.overrides;
   auto parsed = pareto::parse_objectives(o.objectives);
   if (!parsed.error.empty()) {
-    r.call = {false, parsed.error};
-    return r;
+    r.call = make_error(ErrorCode::kInvalidInput, parsed.error);
+    return;
   }
   if (auto why = o.front.validate(); !why.empty()) {
-    r.call = {false, why};
-    return r;
+    r.call = make_error(ErrorCode::kInvalidInput, why);
+    return;
   }
   r.objectives = parsed.objectives;
   r.coupled = pareto::pareto_objective_def(r.objectives.front()).coupled;
   if (r.coupled) {
     if (!f.field) {
-      r.call = {false, "fleet-cost, field-time, drones and devices are objectives of the coupled job: the formulation "
-                       "needs [field] and [path]"};
-      return r;
+      r.call = make_error(ErrorCode::kInvalidInput,
+                          "fleet-cost, field-time, drones and devices are objectives of the coupled job: the formulation "
+                          "needs [field] and [path]");
+      return;
     }
     CoupledSpec spec = f.coupled.value_or(CoupledSpec{});
     spec.prices = f.prices;
@@ -386,29 +388,48 @@ ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const P
     r.coupled_front.notes.push_back(
         "a coupled front evaluates every fleet size to the end (--time-limit bounds design fronts only); on a terminal "
         "the progress line estimates what is left");
-    return r;
+    return;
   }
   if (!f.design) {
-    r.call = {false, "design objectives need a formulation with a [design] section"};
-    return r;
+    r.call = make_error(ErrorCode::kInvalidInput, "design objectives need a formulation with a [design] section");
+    return;
   }
   if (!catalog) {
-    r.call = {false, "a design front needs the catalogue"};
-    return r;
+    r.call = make_error(ErrorCode::kInvalidInput, "a design front needs the catalogue");
+    return;
   }
   r.catalog_dir = f.catalog_dir;
   r.catalog_source = f.catalog_source;
   auto problem = bnb::Problem::build(f, *catalog);
-  if (!problem) throw HeliodroneError(problem.error());
-  r.design = pareto::design_front(*problem, r.objectives, o.front);
+  if (!problem) {
+    r.call = problem.error();
+    return;
+  }
+  auto front = pareto::design_front(*problem, r.objectives, o.front);
+  if (!front) {
+    r.call = front.error();
+    return;
+  }
+  r.design = std::move(*front);
+}
+
+}  // namespace
+
+ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const ParetoJobOptions& o) {
+  ParetoJobResult r;
+  const Status ran = guarded([&]() -> Status {
+    run_front(f, catalog, o, r);
+    return Status::success();
+  });
+  if (!ran) r.call = ran;
   return r;
 }
 
 Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const ParetoJobOptions& options, const std::string& catalog_dir) {
-  return capture([&]() -> ParetoJobResult {
+  return guarded([&]() -> Expected<ParetoJobResult> {
     auto f = load_formulation(formulation_path, overrides);
-    if (!f) throw HeliodroneError(f.error());
+    if (!f) return f.error();
     if (!catalog_dir.empty()) {
       f->catalog_dir = catalog_dir;
       f->catalog_source = "--catalog";
@@ -417,7 +438,7 @@ Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const 
     const bool coupled_sweep = f->field && f->coupled && f->coupled->sizing == CoupledSizing::kSweep;
     if (!coupled_sweep || f->needs_catalog()) {
       auto c = load_catalog(f->catalog_dir, f->catalog_source);
-      if (!c) throw HeliodroneError(c.error());
+      if (!c) return c.error();
       catalog = std::move(*c);
     }
     return run_pareto(*f, catalog ? &*catalog : nullptr, options);

@@ -36,7 +36,7 @@ struct ParetoJobOptions {
 };
 
 struct ParetoJobResult {
-  CallStatus call;
+  Status call;  // whether the call ran (DesignJobResult::call)
   std::string name, file;                  // formulation
   std::string catalog_dir, catalog_source;
   std::vector<DefaultUsed> defaults;
@@ -49,8 +49,8 @@ struct ParetoJobResult {
   pareto::FrontStatus status() const { return coupled ? coupled_front.status : design.status; }
   // A design front whose search was stopped early (time limit, caller, solver limit).
   bool partial() const { return !coupled && design.status == pareto::FrontStatus::kFront && design.partial.partial; }
-  // 0 a front, 4 a partial front, 2 a call error, 3 infeasible, 1 failed.
-  int exit_status() const;
+  // kDone a front, kPartial a front stopped early, kInfeasible, kFailed, or the call error's.
+  Outcome outcome() const;
   nlohmann::ordered_json to_json() const;
   std::string to_table() const;
   std::string to_csv() const;
@@ -58,7 +58,8 @@ struct ParetoJobResult {
   Expected<std::vector<std::string>> write_outputs(const std::string& dir) const;
 };
 
-// `catalog` may be null for a coupled formulation sized by the thesis's sweep.
+// `catalog` may be null for a coupled formulation sized by the thesis's sweep. Never throws: a
+// refused input or a failure is the result's `call`.
 ParetoJobResult run_pareto(const Formulation& formulation, const Catalog* catalog, const ParetoJobOptions& options);
 // Loads the formulation (with overrides) and the catalogue it needs (or `catalog_dir`), then runs.
 Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,

@@ -22,7 +22,9 @@ std::string hms(double seconds) {
 
 }  // namespace
 
-PathJobResult run_path_job(const Formulation& f, const PathJobOptions& o) {
+namespace {
+
+PathJobResult path_unguarded(const Formulation& f, const PathJobOptions& o) {
   if (!f.field && o.field_file.empty()) {
     throw HeliodroneError(Error{ErrorCode::kInvalidInput, "has no [field] or [path] section; add one or pass --field",
                                 SourcePos{f.file, 0, 0, ""}});
@@ -83,6 +85,12 @@ PathJobResult run_path_job(const Formulation& f, const PathJobOptions& o) {
   run_params.record_timeline = o.record_timeline;
   r.run = simulate_best_path(*field, run_params);
   return r;
+}
+
+}  // namespace
+
+Expected<PathJobResult> run_path_job(const Formulation& f, const PathJobOptions& o) {
+  return guarded([&]() -> Expected<PathJobResult> { return path_unguarded(f, o); });
 }
 
 nlohmann::ordered_json PathJobResult::to_json() const {

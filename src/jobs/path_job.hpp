@@ -15,6 +15,8 @@
 #include "../fieldsim/path_model.hpp"
 #include "../formulation/formulation.hpp"
 
+#include "../core/expected.hpp"
+
 namespace heliodrone::jobs {
 
 struct PathJobOptions {
@@ -42,8 +44,8 @@ struct PathJobResult {
   std::string to_table() const;
 };
 
-// Bad input (no field, an option out of range) throws HeliodroneError (kInvalidInput) naming the
-// option; an infeasible path (a mirror needing more water than a device holds) kInfeasible.
-PathJobResult run_path_job(const Formulation& formulation, const PathJobOptions& options);
+// Bad input (no field, an option out of range) is an Error (kInvalidInput) naming the option; an
+// infeasible path (a mirror needing more water than a device holds) kInfeasible; never throws.
+Expected<PathJobResult> run_path_job(const Formulation& formulation, const PathJobOptions& options);
 
 }  // namespace heliodrone::jobs

@@ -63,7 +63,9 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
       }
       CoupledJobOptions co;
       co.joint = false;
-      const CoupledJobResult cj = run_coupled(f, &catalog, co);
+      auto ran = run_coupled(f, &catalog, co);
+      if (!ran) throw HeliodroneError(ran.error());
+      const CoupledJobResult& cj = *ran;
       if (cj.status != CoupledStatus::kDesign) {
         throw HeliodroneError(Error{cj.status == CoupledStatus::kInfeasible ? ErrorCode::kInfeasible
                                                                             : ErrorCode::kSolverFailure,

@@ -125,7 +125,9 @@ std::string SweepJobResult::to_table() const {
   return o;
 }
 
-SweepJobResult run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
+namespace {
+
+SweepJobResult sweep_unguarded(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
   Formulation f = formulation;
   if (!f.sweep) {
     throw HeliodroneError(Error{ErrorCode::kInvalidInput, "has no [sweep] section to run", SourcePos{f.file, 0, 0, ""}});
@@ -148,6 +150,12 @@ SweepJobResult run_sweep_job(const Formulation& formulation, const Catalog* cata
   r.problem = std::move(*problem);
   r.result = run_sweep(r.problem);
   return r;
+}
+
+}  // namespace
+
+Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
+  return guarded([&]() -> Expected<SweepJobResult> { return sweep_unguarded(formulation, catalog, options); });
 }
 
 }  // namespace heliodrone::jobs

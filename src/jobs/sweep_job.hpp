@@ -34,7 +34,7 @@ struct SweepJobResult {
 };
 
 // `catalog` may be null when the formulation names no catalogue parts. Bad input (no [sweep], a
-// bad target) throws HeliodroneError (kInvalidInput) with its position.
-SweepJobResult run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options);
+// bad target) is an Error (kInvalidInput) with its position; never throws.
+Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options);
 
 }  // namespace heliodrone::jobs

@@ -1317,23 +1317,25 @@ DesignFront Engine::run() {
 
 }  // namespace
 
-DesignFront design_front(bnb::Problem& problem, const std::vector<ParetoObjective>& objectives,
-                         const FrontOptions& options) {
-  if (auto why = options.validate(); !why.empty()) throw_input_error(SourcePos{"(options)", 0, 0, ""}, why);
-  if (objectives.size() < 2 || objectives.size() > 3) {
-    throw_input_error(SourcePos{"(options)", 0, 0, "objectives"}, "a front needs two or three objectives");
-  }
-  for (auto o : objectives) {
-    if (pareto_objective_def(o).coupled) {
-      throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
-                        fmt::format("{} is an objective of the coupled job (a formulation with [field])", to_string(o)));
+Expected<DesignFront> design_front(bnb::Problem& problem, const std::vector<ParetoObjective>& objectives,
+                                   const FrontOptions& options) {
+  return guarded([&]() -> Expected<DesignFront> {
+    if (auto why = options.validate(); !why.empty()) throw_input_error(SourcePos{"(options)", 0, 0, ""}, why);
+    if (objectives.size() < 2 || objectives.size() > 3) {
+      throw_input_error(SourcePos{"(options)", 0, 0, "objectives"}, "a front needs two or three objectives");
     }
-  }
-  if (options.reference && options.reference->size() != objectives.size()) {
-    throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
-  }
-  Engine engine(problem, objectives, options);
-  return engine.run();
+    for (auto o : objectives) {
+      if (pareto_objective_def(o).coupled) {
+        throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
+                          fmt::format("{} is an objective of the coupled job (a formulation with [field])", to_string(o)));
+      }
+    }
+    if (options.reference && options.reference->size() != objectives.size()) {
+      throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
+    }
+    Engine engine(problem, objectives, options);
+    return engine.run();
+  });
 }
 
 }  // namespace heliodrone::pareto

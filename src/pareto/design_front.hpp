@@ -59,6 +59,7 @@
 #include <vector>
 
 #include "objectives.hpp"
+#include "../core/expected.hpp"
 #include "../bnb/problem.hpp"
 #include "../bnb/solver.hpp"
 
@@ -196,9 +197,9 @@ struct DesignFront {
 };
 
 // The front of `objectives` (2 or 3 design objectives) on `problem`, whose parameters are the
-// formulation's (they are restored before returning). Throws HeliodroneError (kInvalidInput) for
-// bad objectives, ranges or options.
-DesignFront design_front(bnb::Problem& problem, const std::vector<ParetoObjective>& objectives,
+// formulation's (they are restored before returning). An Error (kInvalidInput) for bad
+// objectives, ranges or options; never throws.
+Expected<DesignFront> design_front(bnb::Problem& problem, const std::vector<ParetoObjective>& objectives,
                          const FrontOptions& options);
 
 // The design objectives' values of a design (native units, in `objectives` order), from the model.

@@ -133,7 +133,7 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
       if (!c) raise(c.error());
       cat = std::move(*c);
     }
-    auto r = heliodrone::capture([&] { return heliodrone::jobs::run_coupled(*f, cat ? &*cat : nullptr, o); });
+    auto r = heliodrone::jobs::run_coupled(*f, cat ? &*cat : nullptr, o);
     if (!r) raise(r.error());
     return from_json(r->to_json());
   }
@@ -149,7 +149,7 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
   auto job = heliodrone::jobs::DesignJob::create(*f, *c);
   if (!job) raise(job.error());
   const auto r = job->run(o);
-  if (!r.call.ok) raise_input(r.call.message);
+  if (!r.call) raise(r.call.error());
   return from_json(r.to_json());
 }
 

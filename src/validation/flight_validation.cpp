@@ -243,7 +243,7 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
       if (!t) return t.error();
       m.rows.push_back({p.row->product, p.row->takeoff_mass_g, p.row->published_min, *t, *t / p.row->published_min - 1, w});
     }
-    return Status::ok();
+    return Status::success();
   };
   // The usable share that makes the median error of `product`'s complement zero (the
   // end condition of the published figure is not stated: fitted on the other aircraft only).

@@ -235,7 +235,7 @@ void check_case(const Case& c, Tally& t) {
     o.max_points = surface ? 100 : c.objectives.size() == 3 ? 400 : c.models ? 400 : 120;
     o.hv_tolerance = c.objectives.size() == 3 ? (surface ? 1e-4 : 1e-9) : 1e-5;
     o.switch_tolerance = 1e-7;
-    const DesignFront f = design_front(pb, c.objectives, o);
+    const DesignFront f = design_front(pb, c.objectives, o).value();
     ASSERT_TRUE(pb.parameters().limits == formulation.limits) << label << ": the formulation's limits are restored";
     const auto brute = enumerate_front(pb, c.objectives, 160);
     if (f.status == FrontStatus::kInfeasible) {
@@ -461,7 +461,7 @@ TEST(DesignFront, DefaultOptionsGiveEveryPointOfAFiniteFront) {
     for (int points : {60, 8}) {
       FrontOptions opt;  // the defaults but for --points
       opt.max_points = points;
-      const DesignFront f = design_front(pb, o, opt);
+      const DesignFront f = design_front(pb, o, opt).value();
       if (f.status != FrontStatus::kFront) continue;
       const auto brute = enumerate_front(pb, o, 0);
       const std::size_t m = o.size();
