@@ -24,7 +24,8 @@ include(cmake/Dependencies.cmake)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HELIODRONE_SANITIZE)
   # GCC's -fsanitize=undefined leaves out float-cast-overflow (a double too big for the integer
-  # it is converted to), the defect class of issue 14's cell keys and cycle counts: named here.
+  # it is converted to), the defect class of the old cell keys and cycle counts fuzzing found:
+  # named here.
   # No recovery: the first report ends the process, so a test or a fuzz case fails on it.
   set(heliodrone_sanitizers address,undefined,float-cast-overflow)
   add_compile_options(-fsanitize=${heliodrone_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer)

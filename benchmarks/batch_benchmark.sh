@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Batch throughput (issue 9): the 10 000-case study benchmarks/batch-10000.toml with --jobs 1,
+# Batch throughput: the 10 000-case study benchmarks/batch-10000.toml with --jobs 1,
 # --jobs 2 and mpirun -n 3 (a manager and 2 workers), beside the one-process-per-case shell loop
 # (`heliodrone design --set ...` per case) on SAMPLE cases spread over the same study, in the same
 # run, for each node NLP (none: exact bracketing; ipopt). Checks that the shell loop's answers are

@@ -6,8 +6,9 @@
 //   build-<you>/bnb_benchmark [--quick] [--model data|motor] [--source-dir DIR]
 //
 // --quick skips the 10^6 catalogue. --model flies the data (or motor) propulsion with the lipo
-// battery and 20 W avionics (issue 12): every leaf is then a certified leaf solve instead of a
-// closed form, so the synthetic sizes stop at 10^5 (10^4 with --quick). Figures go to .notes/bench-bnb.md by hand.
+// battery and 20 W avionics: every leaf is then a certified leaf solve instead of a closed form,
+// so the synthetic sizes stop at 10^5 (10^4 with --quick). Figures go to .notes/bench-bnb.md by
+// hand.
 #include <cstdio>
 #include <cstring>
 #include <optional>

@@ -1,7 +1,6 @@
-// Bonmin (the peer baseline) beside branch-and-bound and enumeration (issue 3 item 9): the
-// thesis formulations and synthetic catalogues of about 10^3 and 10^4 combinations (Bonmin's
-// one-hot model grows with the item count; larger sizes are left to bnb_benchmark). A program,
-// not a timed test:
+// Bonmin (the peer baseline) beside branch-and-bound and enumeration: the thesis formulations and
+// synthetic catalogues of about 10^3 and 10^4 combinations (Bonmin's one-hot model grows with the
+// item count; larger sizes are left to bnb_benchmark). A program, not a timed test:
 //
 //   ninja -C build-<you> bonmin_benchmark && build-<you>/bonmin_benchmark
 //        [--max-combinations N] [--bonmin-time-limit S] [--repeat K]

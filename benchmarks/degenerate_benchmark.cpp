@@ -1,4 +1,4 @@
-// Degenerate fields (issue 14): the optimised visiting order, and the whole best-order run, on
+// Degenerate fields: the optimised visiting order, and the whole best-order run, on
 // fields whose shape broke the old nearest-neighbour grid (sized from the bounding box's area:
 // 0 for a line) against a square field of as many heliostats, side by side in the same run.
 // Each benchmark reports `x_square`, its time over the square field's: the target is that it is

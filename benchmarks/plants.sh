@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The plant formulations end to end (issue 13): `heliodrone design formulations/plants/NAME.toml`
+# The plant formulations end to end: `heliodrone design formulations/plants/NAME.toml`
 # for each plant whose layout is present, with wall and CPU seconds and peak memory (GNU time),
 # beside the thesis main job (formulations/thesis-heliostat-cleaning.toml, 540 mirrors) run in the same session as the
 # baseline. Prints a Markdown table for benchmarks/README.md.

@@ -1,12 +1,11 @@
 // The sensitivity report's cost, side by side with what it is built on: for thesis-40min, for
-// thesis-40min under issue 12's default physics (data propulsion, lipo battery: the certified
-// leaf's continuous problem) and for the default formulation's final drone
-// (thesis-heliostat-cleaning), the plain job (the design
-// job with its explanations; the coupled loop) against the whole sensitivity report (JSON only,
-// and with the plots' curves and the files written through gnuplot), and `heliodrone
-// sensitivity` as a fresh process. Also the re-solves the ranging spent against what a grid at
-// the same tolerance over the same window would need. Target of issue 11: the whole report in
-// under 1 s for both. Not a test.
+// thesis-40min under the default physics for new formulations (data propulsion, lipo battery: the
+// certified leaf's continuous problem) and for the default formulation's final drone
+// (thesis-heliostat-cleaning), the plain job (the design job with its explanations; the coupled
+// loop) against the whole sensitivity report (JSON only, and with the plots' curves and the files
+// written through gnuplot), and `heliodrone sensitivity` as a fresh process. Also the re-solves
+// the ranging spent against what a grid at the same tolerance over the same window would need.
+// Target: the whole report in under 1 s for both. Not a test.
 //
 //   build-<you>/sensitivity_benchmark [--repeat N] [--source-dir DIR]
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-// heliodrone path: the flight-path model (model.md section 2) on a formulation's field.
+// heliodrone path: the flight-path model (docs/model.md section 2) on a formulation's field.
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,5 @@
 #pragma once
-// The coupled model (model.md section 3): the flight-path model and the drone sizer feed each
+// The coupled model (docs/model.md section 3): the flight-path model and the drone sizer feed each
 // other until the water per device, the cycles per day, the fleet and the drone agree.
 //
 //   CoupledEvaluator ev(field, path_params, coupled_spec, sizer);

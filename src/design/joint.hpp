@@ -1,7 +1,6 @@
 #pragma once
-// The joint optimum (issue 5 item 2, issue 13): stations S, device count k, cycles per day c,
-// water per device w, drones n and the drone's components chosen together, beyond the thesis's
-// one-pass loop.
+// The joint optimum: stations S, device count k, cycles per day c, water per device w, drones n
+// and the drone's components chosen together, beyond the thesis's one-pass loop.
 //
 // How it searches, honestly: the flight-path model is a black box (a discrete-event
 // simulation) whose outputs for the sizing are integers (k, c, n, S) and the water, which for a

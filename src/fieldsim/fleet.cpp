@@ -42,7 +42,7 @@ int nearest(const std::vector<Point2>& stations, const Point2& at) {
   return best;
 }
 
-// Field-level figures from the drones' summaries (model.md outputs).
+// Field-level figures from the drones' summaries (docs/model.md outputs).
 void aggregate(const Field& field, const PathParams& params, PathResult& r) {
   std::stable_sort(r.timeline.begin(), r.timeline.end(),
                    [](const PathEvent& x, const PathEvent& y) { return x.t_s < y.t_s; });

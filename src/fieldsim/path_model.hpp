@@ -1,5 +1,5 @@
 #pragma once
-// The flight-path model (model.md section 2) as a discrete-event simulation: one or more
+// The flight-path model (docs/model.md section 2) as a discrete-event simulation: one or more
 // drones, each serving k cleaning devices, event by event. Pure library code: no I/O; the
 // timeline is a vector of events that src/report writes as CSV or draws as SVG.
 //
@@ -213,7 +213,7 @@ struct PathResult {
   std::vector<int> sector_of;       // heliostat index -> drone whose sector holds it
   int balance_runs = 1;             // simulations spent balancing the sectors
 
-  // Field-level figures (model.md outputs).
+  // Field-level figures (docs/model.md outputs).
   double water_per_device_l = 0;  // most water any device used over the period
   double water_total_l = 0;
   double airborne_s = 0;          // sum over drones
@@ -321,7 +321,7 @@ struct DeviceSweep {
 };
 DeviceSweep sweep_devices(const Field& field, const PathParams& params, int from, int to);
 
-// The coupled loop's rule (model.md section 3): cycles per day so that each flight fits the
+// The coupled loop's rule (docs/model.md section 3): cycles per day so that each flight fits the
 // longest flight time available, and the flight time each cycle then needs (+ margin).
 struct CyclePlan {
   int cycles_per_day = 1;

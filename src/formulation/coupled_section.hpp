@@ -1,5 +1,5 @@
 #pragma once
-// [coupled]: the sizing/flight-path loop and the joint optimum (model.md section 3; issue 5).
+// [coupled]: the sizing/flight-path loop and the joint optimum (docs/model.md section 3).
 // Read with the rest of the formulation (formulation.cpp), in every formulation that has it.
 
 #include <string>

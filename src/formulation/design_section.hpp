@@ -1,5 +1,5 @@
 #pragma once
-// [design]: the mixed-integer design problem as data (model.md section 1; issue 3 item 1).
+// [design]: the mixed-integer design problem as data (docs/model.md section 1).
 // The catalogue domains to choose from (with filters), how motors and propellers are paired,
 // battery families and capacity bounds, rotor and device counts, payload and fixed masses,
 // the objective, and the constraints (each on by default, switchable, with its limit).

@@ -31,7 +31,8 @@ std::vector<KeyDoc> make_table() {
        "formulations/ (the shipped catalogue); `--catalog DIR` replaces it; the folder used is echoed in the output"},
 
       // [physics]
-      {"physics", "table", "", "", kNone, "constants of the sizing model (model.md section 1); each default is the thesis's"},
+      {"physics", "table", "", "", kNone,
+       "constants of the sizing model (docs/model.md section 1); each default is the thesis's"},
       {"physics.air_density_kg_m3", "number", "kg/m^3", "1.225", lo_open(0, 10),
        "air density (sea-level standard); full-throttle thrust of catalogue combinations scales with it"},
       {"physics.altitude_m", "number", "m", "", Range{-500, 11000, false, true},
@@ -323,7 +324,7 @@ std::vector<KeyDoc> make_table() {
        "file: the mirror area of each heliostat model in the layout's type column (every type present must be listed)"},
       {"field.type_areas_m2.*", "number", "m^2", "required", lo_open(0, 1000), "mirror area of the heliostats of this type"},
       // [path]
-      {"path", "table", "", "", kNone, "the flight-path model (model.md section 2)"},
+      {"path", "table", "", "", kNone, "the flight-path model (docs/model.md section 2)"},
       {"path.scenario", "string", "", "\"central\"", kNone, "\"central\" (water and charging at the tower) or \"cart\""},
       {"path.devices", "integer", "", "4", kNone, "devices per drone, 1..64"},
       {"path.drones", "integer", "", "1", kNone, "drones sharing the field, 1..1000"},
@@ -389,7 +390,7 @@ std::vector<KeyDoc> make_table() {
       {"path.legs.drive_efficiency", "number", "", "0.8", lo_open(0, 1),
        "shaft over battery power at hover (motor x ESC; the stated assumption of propulsion/flight_energy.hpp)"},
       // [coupled]
-      {"coupled", "table", "", "", kNone, "the coupled sizing/flight-path job (model.md section 3)"},
+      {"coupled", "table", "", "", kNone, "the coupled sizing/flight-path job (docs/model.md section 3)"},
       {"coupled.sizing", "string", "", "\"design\"", kNone,
        "\"design\" (the [design] catalogue optimiser) or \"sweep\" (the fixed-mass [drone] with the [sweep] propellers)"},
       {"coupled.devices", "integer or string", "", "\"buffer-rule\"", kNone,

@@ -1,5 +1,5 @@
 #pragma once
-// The flight-path model (model.md section 2) on a formulation's field as a library call, with the
+// The flight-path model (docs/model.md section 2) on a formulation's field as a library call, with the
 // command line's overrides as options. The result writes itself as JSON and as a table; the
 // drawing (path.svg) and the event timeline come from report/svg_path.hpp.
 

@@ -1,7 +1,7 @@
 #pragma once
-// The sensitivity job as a library call (issue 11): a formulation in, a sensitivity study of its
-// optimum out (sensitivity/study.hpp says what is computed and how), which writes itself as JSON
-// and a table and writes sensitivity.json with its plots (report/sensitivity_plots.hpp).
+// The sensitivity job as a library call: a formulation in, a sensitivity study of its optimum
+// out (sensitivity/study.hpp says what is computed and how), which writes itself as JSON and a
+// table and writes sensitivity.json with its plots (report/sensitivity_plots.hpp).
 //
 //   auto f = load_formulation("formulations/thesis-40min.toml");
 //   auto catalog = load_catalog(f->catalog_dir);

@@ -43,7 +43,7 @@ enum class Constraint {
   kMaxEmptyMass,       // all-up mass without the payload <= limit [g]
   kMinThrustMargin,    // full-throttle thrust over weight >= limit [ratio]; unlike thrust_to_weight it does
                        // not move the "2:1 point" of the current checks (a Pareto axis, not a design rule)
-  // Flight beyond hover (issue 12 item 4; off unless a formulation asks; settings in
+  // Flight beyond hover (take-off, gusts, wind; off unless a formulation asks; settings in
   // [design.flight], model/flight_model.hpp FlightBeyondHover):
   kTakeoffMotorCurrent,   // motor current in the take-off climb over the motor's rating <= limit
   kTakeoffEscCurrent,     // the same over the ESC's burst rating (continuous when none is stated) <= limit

@@ -95,8 +95,9 @@ struct FlightBeyondHover {
 };
 
 // The models a design problem is evaluated with and their settings. The struct's defaults are
-// the thesis's (the library's behaviour before issue 12); a formulation that does not say takes
-// the data propulsion with the lipo battery (formulation/reference.cpp).
+// the thesis's (the library's behaviour before the data, motor and lipo models were added); a
+// formulation that does not say takes the data propulsion with the lipo battery
+// (formulation/reference.cpp).
 struct FlightModel {
   PropulsionKind propulsion = PropulsionKind::kMomentum;  // structure: the items' models
   BatteryKind battery = BatteryKind::kThesis;

@@ -61,7 +61,7 @@ const Scalar kScalars[] = {
     {"physics.depth_of_discharge", "", Range::left_open(0, 1), "usable share of capacity",
      HD_REF(p.physics.depth_of_discharge)},
     {"physics.recharge_rate_c", "C", Range::left_open(0, 20), "recharge rate", HD_REF(p.physics.recharge_rate_c)},
-    // The flight models' settings that the built items do not depend on (issue 12): refresh()
+    // The flight models' settings that the built items do not depend on: refresh()
     // re-derives the packs, extra power and full-throttle thrusts from them. The propulsion kind,
     // physics.esc_efficiency and physics.bench_air_density_kg_m3 are not here: the motor model
     // is fitted with them (Problem::build_models), so they need a new build.

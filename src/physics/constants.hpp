@@ -1,5 +1,5 @@
 #pragma once
-// Constants of the sizing model (model.md section 1). Each default is the thesis's value; a
+// Constants of the sizing model (docs/model.md section 1). Each default is the thesis's value; a
 // formulation file may change any of them.
 
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// The hover sizing model (model.md section 1, momentum theory) as a function of a small vector
+// The hover sizing model (docs/model.md section 1, momentum theory) as a function of a small vector
 // of continuous properties plus battery capacity and any extra mass:
 //
 //   HoverProperties<T> p;   // fixed mass, rotors, disk area, voltage, ratings, battery line

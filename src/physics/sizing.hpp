@@ -1,5 +1,5 @@
 #pragma once
-// The multirotor sizing model at hover (model.md section 1): mass build-up, hover operating
+// The multirotor sizing model at hover (docs/model.md section 1): mass build-up, hover operating
 // point, currents, flight time and the design card's two feasibility checks.
 
 #include <optional>

@@ -299,7 +299,7 @@ std::string coupled_summary(const CoupledReport& r) {
                                                                     })->area_m2);
   }
   for (const auto& n : r.loop.notes) s += fmt::format("  note: {}\n", n);
-  s += "\nThe loop (model.md section 3)\n";
+  s += "\nThe loop (docs/model.md section 3)\n";
   s += fmt::format("  {:>2}  {:>8}  {:>6}  {:>8}  {:>13}  {:>8}  {:>6}  {:>8}  {:>9}  {:>9}  {:>6}\n", "it", "water",
                    "drones", "stations", "airborne/day", "longest", "cycles", "design", "drone", "water", "run");
   s += fmt::format("  {:>2}  {:>8}  {:>6}  {:>8}  {:>13}  {:>8}  {:>6}  {:>8}  {:>9}  {:>9}  {:>6}\n", "", "in [L]", "", "",

@@ -1,5 +1,5 @@
 #pragma once
-// Reports of the coupled job (issue 5): the summary in the spirit of the thesis's Table 4.8
+// Reports of the coupled job: the summary in the spirit of the thesis's Table 4.8
 // and Table 4.5, design.json, and the two plots drawn by gnuplot from data files:
 // hover time against all-up mass for the chosen motor with each propeller (thesis Figures 3.14
 // and 4.2, the design marked) and the field with the drone's path.

@@ -1,5 +1,5 @@
 #pragma once
-// The sensitivity study's plots (issue 11), drawn by gnuplot from data files as the coupled
+// The sensitivity study's plots, drawn by gnuplot from data files as the coupled
 // job's are (report/coupled_report.hpp says why gnuplot):
 //  - tornado.svg: the change of the optimal objective for each parameter at -/+ its natural
 //    step (10 % of its value, or the unit's), full re-solves, so a catalogue switch shows;

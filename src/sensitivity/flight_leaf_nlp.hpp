@@ -1,5 +1,5 @@
 #pragma once
-// The optimal leaf's continuous problem under the data, motor and lipo models (issue 12) as a
+// The optimal leaf's continuous problem under the data, motor and lipo models as a
 // parametric NLP (sensitivity/kkt.hpp): the problem bnb/leaf_solve.hpp certifies, i.e. the leaf
 // NLP of bnb/leaf_nlp.hpp (rows of the constraint table at model/flight_model.hpp's
 // flight_point), with the capacity continuous, as a function of formulation key paths.

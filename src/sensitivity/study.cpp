@@ -141,7 +141,7 @@ std::vector<std::string> default_parameters(const bnb::Problem& problem) {
   const FlightModel& fm = problem.flight_model();
   if (fm.propulsion == PropulsionKind::kMomentum) out.push_back("physics.figure_of_merit");
   out.push_back("physics.depth_of_discharge");
-  // Issue 12's settings, where the problem flies them.
+  // The data, motor and lipo models' settings, where the problem flies them.
   if (!problem.closed_form()) {
     out.push_back("design.avionics_w");
     if (fm.payload_electronics_w > 0) out.push_back("design.payload.electronics_w");

@@ -1,5 +1,5 @@
 #pragma once
-// A constraint sensitivity study of one design problem's optimum (issue 11): what each
+// A constraint sensitivity study of one design problem's optimum: what each
 // constraint costs, how the optimum moves with each parameter, and over which interval of each
 // parameter the catalogue choice holds.
 //

@@ -111,9 +111,9 @@ TEST(Resolve, OneParameterByKeyPathChangesTheAnswerAsARebuildWould) {
 }
 
 TEST(Resolve, TheFlightModelsSettingsReSolveAsAFreshBuildWould) {
-  // Issue 12's numeric settings are parameters: set on a built problem they give exactly what a
-  // build with them gives, under each non-thesis model (the thesis propulsion with avionics
-  // watts leaves the closed form for the certified leaf solve).
+  // The data, motor and lipo models' numeric settings are parameters: set on a built problem
+  // they give exactly what a build with them gives, under each non-thesis model (the thesis
+  // propulsion with avionics watts leaves the closed form for the certified leaf solve).
   const std::vector<std::pair<std::string, double>> settings = {
       {"design.avionics_w", 35}, {"design.payload.electronics_w", 15}, {"design.batteries.cell_resistance_ohm", 0.006},
       {"design.batteries.cutoff_cell_voltage_v", 3.45}, {"physics.max_duty", 0.9}};

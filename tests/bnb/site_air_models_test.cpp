@@ -1,4 +1,4 @@
-// The optimiser at a site's air density under the data and motor propulsion (issue 12, item 3):
+// The optimiser at a site's air density under the data and motor propulsion:
 // the branch-and-bound still equals enumeration in thin air, the measured tables' power at a
 // given thrust follows the bench-point scaling exactly (a bench point (T0, P0) is (T0 rho / rho0,
 // P0 rho / rho0) at the site), and the best flight time falls.

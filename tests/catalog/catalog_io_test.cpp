@@ -358,7 +358,8 @@ TEST_F(BadCatalog, ZeroOrNegativeMassCapacityVoltageDiameter) {
 }
 
 TEST_F(BadCatalog, ValuesBeyondAnyMultirotorPartAreRefused) {
-  // Issue 14: every numeric cell has a finite, physically meaningful range, not only a sign.
+  // Hardening against malformed input: every numeric cell has a finite, physically meaningful
+  // range, not only a sign.
   const std::string motor_header = "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n";
   EXPECT_EQ(load_with("motors.csv", motor_header + "m1,Mk,M,1e300,500,6,12,test\n"),
             at("motors.csv") + ":2:9: kv_rpm_per_v: 1e+300 is out of range (0, 100000]");

@@ -89,7 +89,7 @@ TEST(ExitStatus, TwoForBadInputWithItsPosition) {
 
 TEST(ExitStatus, ThreeWhenInfeasible) {
   // A 30 s battery: not one relocation and the way back (a tank smaller than a heliostat's need
-  // is cleaned in several fills, issue 13, so it is no longer infeasible).
+  // is cleaned in several fills, so it is no longer infeasible).
   expect_status("path '" + write("tiny-battery.toml", "[path]\nflight_time_min = 0.5\ncharging = true\n") + "'", 3,
                 "more than the battery");
   const std::string tiny = write("tiny.toml", "[field]\nkind = \"heliopod\"\nheliostats = 60\n[path]\nflight_time_min = 1e-8\n");

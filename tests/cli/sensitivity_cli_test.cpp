@@ -1,4 +1,4 @@
-// heliodrone sensitivity as a user runs it: the JSON keys the issue names, unknown parameter
+// heliodrone sensitivity as a user runs it: the documented JSON keys, unknown parameter
 // names refused with exit 2 and the list of valid ones, the coupled job's final drone, --out
 // writing sensitivity.json and the plots whole, and an infeasible formulation exiting 3.
 #include <cstdlib>
@@ -72,9 +72,10 @@ TEST(SensitivityCli, UnknownParameterIsRefusedWithStatusTwoAndTheValidNames) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
-// Under issue 12's physics (data propulsion, lipo battery) the study differentiates the leaf the
-// branch-and-bound certifies: the report comes out, and its numbers agree with `design` re-run
-// with the parameter moved (continuous capacity: the design is the continuous optimum).
+// Under the default physics for new formulations (data propulsion, lipo battery) the study
+// differentiates the leaf the branch-and-bound certifies: the report comes out, and its numbers
+// agree with `design` re-run with the parameter moved (continuous capacity: the design is the
+// continuous optimum).
 TEST(SensitivityCli, TheDataPropulsionAndLipoBatteryReportComesOutWithItsValuesChecked) {
   const std::string f = "'" + kSource + "/formulations/thesis-40min.toml' --set physics.propulsion=data --set "
                         "design.batteries.model=lipo --set design.batteries.capacity_step_mAh=0";

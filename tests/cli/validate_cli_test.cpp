@@ -1,4 +1,4 @@
-// heliodrone validate tables / flights, run as a user would: the JSON keys the issue asks for,
+// heliodrone validate tables / flights, run as a user would: the documented JSON keys,
 // the thesis model's known miss on the DJI aircraft, and bad input.
 #include <filesystem>
 #include <fstream>
@@ -55,7 +55,7 @@ TEST(ValidateCli, FlightsJsonHasRowsAndEachModel) {
     EXPECT_EQ(m["rows"].size(), 15u) << m["name"];
     if (m["name"] == "thesis") {
       saw_thesis = true;
-      // The issue's starting point: the thesis's hover time is optimistic by about 20 %.
+      // The starting point: the thesis's hover time is optimistic by about 20 %.
       EXPECT_NEAR(m["median_error"].get<double>(), 0.21, 0.02);
       for (const auto& row : m["rows"]) EXPECT_GT(row["error"].get<double>(), 0.0);
     }

@@ -28,8 +28,8 @@ TEST(Csv, ReadsQuotedCellsCommentsAndCrlf) {
 }
 
 TEST(Csv, LoneCarriageReturnsEndLinesAsLfAndCrlfDo) {
-  // Issue 14: a file with lone CR line ends (classic Mac OS, some spreadsheet exports) was
-  // refused with messages about header columns.
+  // In earlier versions a file with lone CR line ends (classic Mac OS, some spreadsheet
+  // exports) was refused with messages about header columns.
   const std::string lf = "# comment\nid,name,mass_g\na,\"x\ny\",12.5\n\nb,z,3\n";
   std::string cr = lf, crlf;
   std::replace(cr.begin(), cr.end(), '\n', '\r');

@@ -1,4 +1,4 @@
-// The coupled loop and the joint optimum (issue 5): the thesis's loop reproduced on its own
+// The coupled loop and the joint optimum: the thesis's loop reproduced on its own
 // fixed-mass drone and battery line, the joint optimum never worse than the loop's design, and
 // each way the period cannot be met reported as infeasible, not as a design.
 #include <algorithm>

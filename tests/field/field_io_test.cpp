@@ -109,7 +109,7 @@ TEST(LayoutIo, BadFilesAreRefusedWithTheirLine) {
 }
 
 TEST(LayoutIo, CoordinatesOutOfRangeAreRefusedWithTheirPosition) {
-  // Issue 14: 1e10 was accepted, 1e15 hung, 1e300 overflowed a float-to-int conversion.
+  // In earlier versions 1e10 was accepted, 1e15 hung, 1e300 overflowed a float-to-int conversion.
   EXPECT_EQ(error_of("id,x,y\n1,0,0\n2,1e10,5\n"), "f.csv:3:3: x: 1e10 is out of range [-10000000, 10000000]");
   EXPECT_EQ(error_of("id,x,y\n1,0,-1e15\n"), "f.csv:2:5: y: -1e15 is out of range [-10000000, 10000000]");
   EXPECT_EQ(error_of("id,x,y\n1,1e300,0\n"), "f.csv:2:3: x: 1e300 is out of range [-10000000, 10000000]");
@@ -139,7 +139,7 @@ TEST(LayoutIo, DuplicateCheckWorksAtTheEdgesOfTheRange) {
 }
 
 TEST(LayoutIo, SparsePodIdsAreLabelsNotIndices) {
-  // Issue 14: pod ids 0 and 99 999 999 sized an array by the largest id (29 s, 5.5 GB).
+  // In earlier versions pod ids 0 and 99 999 999 sized an array by the largest id (29 s, 5.5 GB).
   Field f = parse_layout("id,x,y,pod\na,0,50,0\nb,5,50,99999999\nc,10,50,99999999\n", "p.csv");
   EXPECT_EQ(f.pods, 2);
   EXPECT_EQ(f.heliostats[1].pod, 99999999);
@@ -148,7 +148,8 @@ TEST(LayoutIo, SparsePodIdsAreLabelsNotIndices) {
 }
 
 TEST(LayoutIo, LoneCarriageReturnLineEndsReadAsLf) {
-  // Issue 14: a file with lone CR line ends was refused with messages about header columns.
+  // In earlier versions a file with lone CR line ends was refused with messages about header
+  // columns.
   const std::string lf = "# tower,1,2\nid,x,y,z\n1,0,0,0\n2,5,5,1\n";
   std::string cr = lf, crlf;
   std::replace(cr.begin(), cr.end(), '\n', '\r');

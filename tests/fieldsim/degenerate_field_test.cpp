@@ -1,4 +1,4 @@
-// Degenerate and extreme fields (issue 14): one heliostat, a line, a line through the tower, a
+// Degenerate and extreme fields: one heliostat, a line, a line through the tower, a
 // Heliopod field of one heliostat per pod and one pod per row, clusters far apart. Each ran for
 // 40-90 s or more in the optimised order (and so in "best") before the k-d tree; here every
 // order completes, visits each heliostat once, keeps the invariants, and the optimised order
@@ -120,7 +120,7 @@ TEST(DegenerateFields, FieldsBeyondTheRangesAreRefusedByTheSimulation) {
 }
 
 TEST(CycleCounts, TinyFlightTimesAreInfeasibleNotOverflowed) {
-  // Issue 14: flight_time_min = 1e-8 (0.6 ms) exited 0 with "cycles per day 1".
+  // In earlier versions flight_time_min = 1e-8 (0.6 ms) exited 0 with "cycles per day 1".
   try {
     (void)plan_cycles(4066, 6e-7, 0);
     FAIL() << "planned 6.8e9 cycles a day";

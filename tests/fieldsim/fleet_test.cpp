@@ -1,4 +1,4 @@
-// Fleets (issue 13 items 2 to 4): sectors balanced by work time, drones needed found by
+// Fleets: sectors balanced by work time, drones needed found by
 // simulating each n, drones queueing for a shared charger, stations inside the field, and the
 // cart scenario moving devices between mirrors exactly as the central one does.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Heliostats larger than one tank (issue 13 item 1): cleaned in several fills, the drone taking
+// Heliostats larger than one tank: cleaned in several fills, the drone taking
 // the device to water and back mid-mirror; water delivered equals water needed over the
 // timeline; small mirrors behave as before.
 #include <cmath>

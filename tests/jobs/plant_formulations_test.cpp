@@ -1,6 +1,6 @@
-// The plant formulations (formulations/plants/, issue 13): the main job converges on each real
-// layout with the period met by the fewest drones, sectors balanced, every heliostat's water
-// delivered once and no tank below one fill. The GPL-3.0 layouts are read from ../shared (each
+// The plant formulations (formulations/plants/): the main job converges on each real layout
+// with the period met by the fewest drones, sectors balanced, every heliostat's water delivered
+// once and no tank below one fill. The GPL-3.0 layouts are read from ../shared (each
 // test skips, saying so, when it is absent); Woomera's MIT layout is shipped and always runs.
 // The loop runs alone here (the joint search too on the two smallest plants): the full runs of
 // the 10^4-heliostat plants, joint search included, are timed in benchmarks/README.md.
@@ -134,7 +134,7 @@ std::string synthetic_formulation() {
 }
 
 TEST(SyntheticPlant, AFixedFleetNeverLowersTheTankBelowOneMirrorsNeed) {
-  // The issue's failure: with [path] drones = N the loop lowered the water per device below one
+  // The old failure: with [path] drones = N the loop lowered the water per device below one
   // mirror's need. With no largest tank, the tank holds a whole 3 L heliostat at least.
   CoupledJobOptions o;
   o.joint = false;

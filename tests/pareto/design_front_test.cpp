@@ -188,8 +188,8 @@ std::vector<Case> cases() {
   return out;
 }
 
-// Under the data and motor propulsion with the lipo battery (issue 12): leaves are certified
-// solves, not the closed form.
+// Under the data and motor propulsion with the lipo battery: leaves are certified solves, not
+// the closed form.
 std::vector<Case> model_cases() {
   using P = ParetoObjective;
   const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime}, {P::kFlightTime, P::kCost},

@@ -149,7 +149,7 @@ TEST(ParetoJob, BadObjectivesAreRefusedWithTheValidNames) {
   EXPECT_FALSE(r->call.ok);
 }
 
-// Under the data propulsion with the lipo battery (issue 12, the default for new formulations):
+// Under the data propulsion with the lipo battery (the default for new formulations):
 // the front's points are the certified leaf solves the design job flies, its ends the
 // single-objective optima, each point re-runs with `design`, and the header says what the leaf
 // gap means; a payload front there starts at the lightest drone.

@@ -1,4 +1,4 @@
-// The hover sizing model against values computed by hand (model.md section 1 formulas, done
+// The hover sizing model against values computed by hand (docs/model.md section 1 formulas, done
 // independently in a few lines of arithmetic) and its checks at their limits.
 #include <cmath>
 

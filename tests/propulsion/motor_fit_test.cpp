@@ -1,5 +1,5 @@
 // Fitting the motor model: on tables made by the model itself the fit gives them back; on the
-// shipped catalogue, leave-one-combination-out scores meet the targets, and a left-out
+// shipped catalogue, leave-one-combination-out scores meet their targets, and a left-out
 // table never informs its own prediction. The data model with the motor model outside its
 // table is continuous and monotone, exact under density derating for a momentum-law table, and
 // its derivatives are the curve's.
@@ -132,7 +132,7 @@ TEST(MotorFit, ShippedCatalogueMeetsThePowerTargetsLeavingOneCombinationOut) {
   const auto& motor = r->models[2];
   EXPECT_EQ(thesis.name, "thesis");
   EXPECT_EQ(r->points, 1268);
-  // The starting point: the thesis misses by about 10 % (p90 about 20 %).
+  // The starting point: the thesis misses by about 10 % (p90 about 20 %).
   EXPECT_NEAR(thesis.all.median_abs_power_error, 0.10, 0.01);
   EXPECT_NEAR(thesis.all.p90_abs_power_error, 0.20, 0.015);
   // The data model between table points: within 5 % of leave-one-point-out truth.

@@ -1,4 +1,4 @@
-// The flight-path drawing for a plant engineer (issue 13 item 6): the plant's name in the title,
+// The flight-path drawing for a plant engineer: the plant's name in the title,
 // the water per fill, per device per day and per period labelled as such, a legend of only what
 // is drawn (no cart in a central-station run), heliostats coloured per drone's sector, and above
 // 3000 heliostats a summary (sectors, stations, landing density) instead of every leg unless the

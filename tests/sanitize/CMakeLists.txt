@@ -1,7 +1,8 @@
-# Demonstrations that the sanitizer build catches the defect classes of issue 14 (built and run
-# only with HELIODRONE_SANITIZE): each program repeats one of the old defects, and its test passes
-# when the sanitizer's report names it. The fixes themselves are tested in tests/field and
-# tests/fieldsim; the suite and the fuzzer run under the same sanitizers (scripts/sanitize.sh).
+# Demonstrations that the sanitizer build catches the defect classes that fuzzing found in
+# degenerate and malformed input (built and run only with HELIODRONE_SANITIZE): each program
+# repeats one of the old defects, and its test passes when the sanitizer's report names it.
+# The fixes themselves are tested in tests/field and tests/fieldsim; the suite and the fuzzer
+# run under the same sanitizers (scripts/sanitize.sh).
 foreach(demo signed_overflow float_cast_overflow heap_overflow)
   add_executable(${demo}_demo ${CMAKE_CURRENT_SOURCE_DIR}/${demo}_demo.cpp)
   add_dependencies(heliodrone_tests ${demo}_demo)

@@ -1,5 +1,5 @@
-// Two float-to-int conversions of unchecked values before issue 14: the duplicate check's cell of
-// x = 1e300 (src/field/field_io.cpp) and the cycles per day of a 0.6 ms flight
+// Two float-to-int conversions of unchecked values in earlier versions: the duplicate check's cell
+// of x = 1e300 (src/field/field_io.cpp) and the cycles per day of a 0.6 ms flight
 // (src/fieldsim/simulation.cpp, plan_cycles). GCC's -fsanitize=undefined leaves this check out;
 // HELIODRONE_SANITIZE adds float-cast-overflow, and the sanitizer build must report it.
 #include <cmath>

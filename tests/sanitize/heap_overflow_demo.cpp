@@ -1,4 +1,4 @@
-// The visiting order's old pod groups (src/fieldsim/visit_order.cpp before issue 14) were indexed
+// The visiting order's pod groups in earlier versions (src/fieldsim/visit_order.cpp) were indexed
 // by pod id in a vector sized by the pod count: a pod id the count does not cover writes past the
 // end. AddressSanitizer must report "heap-buffer-overflow".
 #include <cstdio>

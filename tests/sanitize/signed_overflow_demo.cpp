@@ -1,4 +1,4 @@
-// The duplicate check's old cell key (src/field/field_io.cpp before issue 14): a * 1000003 + b on
+// The duplicate check's cell key in earlier versions (src/field/field_io.cpp): a * 1000003 + b on
 // cells of 1 mm overflows a long long from |x| around 9.2e9 m. Run with that x; the sanitizer
 // build must report "signed integer overflow" (a test in tests/sanitize/CMakeLists.txt).
 #include <cmath>

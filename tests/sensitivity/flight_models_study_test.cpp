@@ -1,4 +1,4 @@
-// The sensitivity study under the data, motor and lipo models (issue 12's leaf, certified by
+// The sensitivity study under the data, motor and lipo models (the certified leaf of
 // bnb/leaf_solve.hpp), checked by re-solves as tests/sensitivity/study_test.cpp checks the
 // thesis: every derivative against central finite differences of the leaf's re-solved
 // continuous optimum, the objective's against full branch-and-bound re-solves, shadow prices
@@ -27,7 +27,8 @@ const Catalog& shipped() {
   return c;
 }
 
-// thesis-40min flown under `propulsion` with the lipo battery (issue 12's default physics).
+// thesis-40min flown under `propulsion` with the lipo battery (the default physics for new
+// formulations).
 bnb::Problem under(const std::string& propulsion, std::vector<Override> overrides = {}) {
   overrides.insert(overrides.begin(), {{"physics.propulsion", "\"" + propulsion + "\""},
                                        {"design.batteries.model", "\"lipo\""}});
@@ -233,7 +234,7 @@ int check_derivatives(const bnb::Problem& p, const SensitivityReport& r, const s
   return checked;
 }
 
-// The parameters issue 12's models add, and the usual ones.
+// The parameters the data, motor and lipo models add, and the usual ones.
 std::vector<std::string> with_model_parameters(const bnb::Problem& p) {
   std::vector<std::string> params = default_parameters(p);
   for (const char* extra : {"design.avionics_w", "design.payload.electronics_w", "design.batteries.cell_resistance_ohm",

@@ -1,4 +1,4 @@
-// The physics a sensitivity study of the site needs (issue 11, item 7): altitude and temperature
+// The physics a sensitivity study of the site needs: altitude and temperature
 // move both sides of the thrust-ratio constraint. Full-throttle thrust falls with the density
 // (tested combinations exactly in proportion; rule-paired motors by blade-element thrust at the
 // loaded rpm or the power limit), hover power rises as sqrt(rho0 / rho), so the optimum needs a

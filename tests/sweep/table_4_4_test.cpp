@@ -1,4 +1,4 @@
-// The thesis's Table 4.4 (model.md section 1), reproduced from the shipped formulation with no
+// The thesis's Table 4.4 (docs/model.md section 1), reproduced from the shipped formulation with no
 // catalogue: capacity exact; battery mass, all-up mass and power within 0.5 %; rpm within 1 %;
 // torque within 3 %.
 #include <cmath>
@@ -16,7 +16,7 @@ struct ThesisRow {
   double target_min, diameter_in, pitch_in, battery_mAh, battery_g, auw_g, rpm, power_w, torque_nm;
 };
 
-// model.md, "Thesis Table 4.4, part".
+// docs/model.md, "Thesis Table 4.4, part".
 constexpr ThesisRow kTable44[] = {
     {30, 24, 7.7, 22000, 6059, 14922, 3623, 436, 0.97},  {30, 26, 8.4, 19000, 5404, 14267, 3004, 376, 1.01},
     {30, 28, 9.0, 17000, 4968, 13831, 2560, 333, 1.05},  {30, 30, 9.7, 15000, 4531, 13394, 2185, 296, 1.09},
