@@ -1,4 +1,5 @@
 #include "batch/study.hpp"
+#include "core/options.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -350,11 +351,21 @@ Study read(const std::string& text, const std::string& file) {
   } else if (solver.contains("joint")) {
     solver.fail("joint", "joint is for the coupled job");
   }
-  so.solver = solver.choice_or("solver", so.solver, {"bnb", "enumerate", "bonmin"});
-  so.nlp = solver.choice_or("nlp", design ? "ipopt" : "none", {"ipopt", "nlopt", "none"});
-  so.active_tolerance = solver.number_or("active_tolerance", so.active_tolerance, Range{0, 1, false, true});
-  so.max_nodes = solver.integer_or("max_nodes", so.max_nodes, 1, 1'000'000'000'000LL);
-  so.time_limit_per_case_s = solver.number_or("time_limit_per_case_s", so.time_limit_per_case_s, Range::positive());
+  // Each key's choices and range are its option record's (core/options.cpp).
+  auto choices = [](std::string_view id) {
+    std::vector<std::string> c;
+    for (auto v : option_record(id).choices) c.emplace_back(v);
+    return c;
+  };
+  const auto& nodes = option_record("batch.max_nodes").range;
+  so.solver = solver.choice_or("solver", so.solver, choices("batch.solver"));
+  so.nlp = solver.choice_or("nlp", design ? "ipopt" : "none", choices("batch.nlp"));
+  so.active_tolerance = solver.number_or("active_tolerance", so.active_tolerance,
+                                         option_record("batch.active_tolerance").range);
+  so.max_nodes = solver.integer_or("max_nodes", so.max_nodes, static_cast<long long>(nodes.lo),
+                                   static_cast<long long>(nodes.hi));
+  so.time_limit_per_case_s = solver.number_or("time_limit_per_case_s", so.time_limit_per_case_s,
+                                              option_record("batch.time_limit_per_case_s").range);
   so.joint = solver.boolean_or("joint", so.joint);
 
   const auto outputs = st.table_or_empty("outputs");

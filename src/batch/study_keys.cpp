@@ -1,4 +1,5 @@
 #include "batch/study_keys.hpp"
+#include "core/options.hpp"
 
 #include <vector>
 
@@ -58,7 +59,7 @@ const std::vector<KeyDoc>& table() {
       {"study.solver.solver", "string", "", "\"bnb\"", kNone, "design job: \"bnb\", \"enumerate\" or \"bonmin\" (when built)"},
       {"study.solver.nlp", "string", "", "\"ipopt\" (design), \"none\" (coupled)", kNone,
        "node NLP: \"ipopt\", \"nlopt\" or \"none\" (exact bracketing only)"},
-      {"study.solver.active_tolerance", "number", "", "0.001", Range{0, 1, false, true},
+      {"study.solver.active_tolerance", "number", "", "0.001", option_record("batch.active_tolerance").range,
        "design job: a constraint within this share of its limit is reported active"},
       {"study.solver.max_nodes", "integer", "", "10000000", kNone, "design job: node limit per case, 1..10^12"},
       {"study.solver.time_limit_per_case_s", "number", "s", "3600", Range::positive(),
@@ -104,6 +105,8 @@ std::string study_reference_markdown() {
          key_table_markdown(table());
 }
 
-std::string reference_markdown() { return formulation_reference_markdown() + study_reference_markdown(); }
+std::string reference_markdown() {
+  return formulation_reference_markdown() + study_reference_markdown() + "\n" + options_reference_markdown();
+}
 
 }  // namespace heliodrone::batch

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "bnb/box.hpp"
+#include "core/options.hpp"
 #include "bnb/relaxation_nlp.hpp"
 
 namespace heliodrone::bnb {
@@ -39,27 +40,18 @@ nlp::NlpOptions default_node_nlp_options() {
 }
 
 std::string SolverOptions::validate() const {
-  if (nlp != "none" && nlp != "ipopt" && nlp != "nlopt" && nlp.rfind("nlopt-", 0) != 0) {
-    return fmt::format("nlp = '{}': must be ipopt, nlopt, nlopt-<algorithm> or none", nlp);
+  for (auto why : {check_option("bnb.nlp", nlp), check_option("bnb.leaf_nlp", leaf_nlp),
+                   check_option("bnb.leaf_relative_gap", leaf_relative_gap),
+                   check_option("design.max_nodes", static_cast<double>(max_nodes)),
+                   check_option("design.time_limit_s", time_limit_s), check_option("bnb.relative_gap", relative_gap),
+                   check_option("bnb.absolute_gap", absolute_gap),
+                   check_option("bnb.enumerate_below", static_cast<double>(enumerate_below)),
+                   check_option("bnb.propagation_rounds", propagation_rounds),
+                   check_option("bnb.progress_interval_s", progress_interval_s), check_option("design.top", top),
+                   check_option("design.active_tolerance", active_tolerance)}) {
+    if (!why.empty()) return why;
   }
-  if (leaf_nlp != "none" && leaf_nlp != "ipopt" && leaf_nlp != "nlopt" && leaf_nlp.rfind("nlopt-", 0) != 0) {
-    return fmt::format("leaf_nlp = '{}': must be ipopt, nlopt, nlopt-<algorithm> or none", leaf_nlp);
-  }
-  if (!(leaf_relative_gap > 0 && leaf_relative_gap < 1)) {
-    return fmt::format("leaf_relative_gap = {}: must be in (0, 1)", leaf_relative_gap);
-  }
-  if (max_nodes < 1) return fmt::format("max_nodes = {}: must be >= 1", max_nodes);
-  if (!(time_limit_s > 0)) return fmt::format("time_limit_s = {}: must be > 0", time_limit_s);
-  if (!(relative_gap >= 0)) return fmt::format("relative_gap = {}: must be >= 0", relative_gap);
-  if (!(absolute_gap >= 0)) return fmt::format("absolute_gap = {}: must be >= 0", absolute_gap);
-  if (enumerate_below < 1) return fmt::format("enumerate_below = {}: must be >= 1", enumerate_below);
-  if (propagation_rounds < 0) return fmt::format("propagation_rounds = {}: must be >= 0", propagation_rounds);
-  if (!(progress_interval_s > 0)) return fmt::format("progress_interval_s = {}: must be > 0", progress_interval_s);
-  if (top < 1 || top > 100000) return fmt::format("top = {}: must be in [1, 100000]", top);
   if (cutoff && !std::isfinite(*cutoff)) return fmt::format("cutoff = {}: must be finite", *cutoff);
-  if (!(active_tolerance >= 0 && active_tolerance < 1)) {
-    return fmt::format("active_tolerance = {}: must be in [0, 1)", active_tolerance);
-  }
   return "";
 }
 

@@ -155,17 +155,13 @@ CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {
           "\nExit status: 0 the batch ran (whatever its cases' outcomes), 2 bad study or option (nothing run),\n"
           "1 I/O failure, 130 stopped by Ctrl-C (resumable).");
   sub->add_option("STUDY", a->study, "batch study TOML file (formulations/studies/)");
-  sub->add_option("--jobs,-j", a->jobs, "worker processes (each builds the problem once and re-solves per case)")
-      ->check(CLI::Range(1, 4096));
+  add_registered(sub, "batch.jobs", a->jobs);
   sub->add_option("--out", a->out, "output folder (default: batch-<study name> in the current folder)");
   sub->add_flag("--resume", a->resume, "continue the batch in --out: run only the cases its ledger does not hold");
   sub->add_option("--shard", a->shard,
                   "I/N: run only the cases with id % N == I (0 <= I < N), e.g. --shard $SLURM_ARRAY_TASK_ID/8 in a\n"
                   "Slurm array job with --array=0-7; join the shards' folders with `batch merge`");
-  sub->add_option("--time-limit-per-case", a->time_limit,
-                  "seconds per case, replacing the study's (checked between NLP solves; with --jobs N >= 2 a case\n"
-                  "running past twice the limit, and 5 s more, is stopped and recorded as `limit`)")
-      ->check(CLI::PositiveNumber);
+  add_registered(sub, "batch.time_limit_per_case_s", a->time_limit, ", replacing the study's");
   sub->add_option("--format", a->format, "summary as text or json")->check(CLI::IsMember({"text", "json"}));
   auto* merge = sub->add_subcommand("merge", "Join the output folders of the shards of one study (each complete; together\n"
                                              "every case exactly once) into one output folder.");

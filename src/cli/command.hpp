@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../core/error.hpp"
+#include "../core/options.hpp"
 
 namespace heliodrone::cli {
 
@@ -33,6 +34,18 @@ constexpr int exit_status(Outcome outcome) {
 inline int exit_status(ErrorCode code) { return exit_status(outcome_of(code)); }
 // Prints "heliodrone: <error>" to stderr and returns its exit status.
 int report_error(const Error& error);
+
+// The check of option record `id` (core/options.hpp) as a CLI11 validator: the message the
+// library's validate() would give.
+CLI::Validator option_check(std::string_view id);
+
+// Adds option record `id`'s flag to `sub`, bound to `value`: its help (with `more` after the
+// doc), its allowed values and its default, all from the record.
+template <class T>
+CLI::Option* add_registered(CLI::App* sub, std::string_view id, T& value, const std::string& more = "") {
+  const OptionRecord& r = option_record(id);
+  return sub->add_option(std::string(r.flag), value, r.help(more))->check(option_check(id));
+}
 
 // Adds a subcommand to `app` and returns the function that runs it after parsing. The runner
 // returns an exit status; a HeliodroneError it throws is printed and mapped to a status.

@@ -39,9 +39,7 @@ int run_coupled(const Formulation& f, const DesignArgs& args) {
   jobs::CoupledJobOptions co;
   if (args.nlp_given) co.nlp = args.design.nlp;
   co.joint = !args.no_joint;
-  if (args.joint_objective == "min-field-time") co.joint_objective = JointObjective::kMinFieldTime;
-  if (args.joint_objective == "max-flight-time") co.joint_objective = JointObjective::kMaxFlightTime;
-  if (args.joint_objective == "min-fleet-cost") co.joint_objective = JointObjective::kMinFleetCost;
+  if (JointObjective jo; joint_objective_from_string(args.joint_objective, jo)) co.joint_objective = jo;
   if (args.max_drones > 0) co.max_drones = args.max_drones;
   if (!args.drawing.empty()) co.drawing = drawing_detail_from_string(args.drawing);
   if (!args.out_dir.empty() && !gnuplot_version()) {
@@ -160,42 +158,31 @@ CommandRegistration reg(20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--set", args->sets,
                   "KEY.PATH=VALUE: set a formulation key before reading (the value in TOML), e.g.\n"
                   "--set design.payload.water_g=800 --set 'design.rotors=[4,6]'; repeatable");
-  sub->add_option("--solver", args->design.solver, "bnb (branch-and-bound), enumerate (every leaf), bonmin")
-      ->check(CLI::IsMember({"bnb", "enumerate", "bonmin"}));
-  auto* nlp = sub->add_option("--nlp", args->design.nlp,
-                              "NLP backend at the nodes: ipopt (default), nlopt, none (exact bracketing only;\n"
-                              "the default of the coupled job, which gives the same answers faster)")
-                  ->check(CLI::IsMember({"ipopt", "nlopt", "none"}));
+  add_registered(sub, "design.solver", args->design.solver);
+  auto* nlp = add_registered(sub, "design.nlp", args->design.nlp);
   sub->add_option("--catalog", args->catalog_dir, "catalogue folder in place of the formulation's");
   sub->add_option("--format", args->format, "table or json")->check(CLI::IsMember({"table", "json"}));
-  sub->add_option("--top", args->design.top,
-                  "the N best distinct designs (by catalogue choice), best first, with what each loses against\n"
-                  "the best (JSON: alternatives); exactly enumeration's N best")
-      ->check(CLI::Range(1, 10000));
-  sub->add_option("--active-tolerance", args->design.active_tolerance,
-                  "a constraint within this share of its limit is reported active (default 1e-3)")
-      ->check(CLI::Range(0.0, 0.5));
+  add_registered(sub, "design.top", args->design.top, " (JSON: alternatives)");
+  add_registered(sub, "design.active_tolerance", args->design.active_tolerance);
   sub->add_flag("--no-explain", args->no_explain,
                 "skip the explanations: the better designs the constraints excluded, and for an infeasible\n"
                 "problem what relaxing each constraint alone would do");
-  sub->add_option("--max-nodes", args->design.max_nodes, "node limit (bnb)")->check(CLI::PositiveNumber);
-  sub->add_option("--time-limit", args->design.time_limit_s, "wall-clock limit [s]")->check(CLI::PositiveNumber);
+  add_registered(sub, "design.max_nodes", args->design.max_nodes);
+  add_registered(sub, "design.time_limit_s", args->design.time_limit_s);
   auto* coupled = "Coupled job (a formulation with [field]/[path])";
   sub->add_option("--out", args->out_dir,
                   "folder for design.json, path.svg, timeline.csv, hover-time.svg and field-path.svg (gnuplot)")
       ->group(coupled);
   sub->add_flag("--no-joint", args->no_joint, "run the thesis's loop only, not the joint optimum")->group(coupled);
-  sub->add_option("--joint-objective", args->joint_objective, "min-fleet-cost, min-field-time or max-flight-time")
-      ->check(CLI::IsMember({"min-fleet-cost", "min-field-time", "max-flight-time"}))
+  sub->add_option("--joint-objective", args->joint_objective, "what the joint optimum seeks (replaces [coupled] joint_objective)")
+      ->check(CLI::IsMember(joint_objective_names()))
       ->group(coupled);
   sub->add_option("--drawing", args->drawing,
                   "path.svg and field-path.svg detail with --out: auto (default: a summary of sectors, stations and\n"
                   "landing density above 3000 heliostats, every leg below), summary, or full")
       ->check(CLI::IsMember({"auto", "summary", "full"}))
       ->group(coupled);
-  sub->add_option("--max-drones", args->max_drones, "drones available for the cleaning period")
-      ->check(CLI::Range(1, 1000))
-      ->group(coupled);
+  add_registered(sub, "coupled.max_drones", args->max_drones)->group(coupled);
   return [args, nlp]() {
     args->nlp_given = nlp->count() > 0;
     return run_design(*args);

@@ -1,6 +1,7 @@
 // heliodrone: a thin command line over the library. Subcommands live in *_command.cpp.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -26,6 +27,19 @@ std::vector<RegisteredCommand>& registered_commands() {
 int report_error(const Error& error) {
   std::cerr << "heliodrone: " << error.to_string() << "\n";
   return exit_status(error.code);
+}
+
+CLI::Validator option_check(std::string_view id) {
+  const OptionRecord& r = option_record(id);
+  return CLI::Validator(
+      [&r](std::string& text) -> std::string {
+        if (r.type == OptionType::kChoice) return check_option(r.id, text);
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return "";  // CLI11's conversion names the bad number
+        return check_option(r.id, v);
+      },
+      r.allowed_text());
 }
 
 std::string default_data_root() {

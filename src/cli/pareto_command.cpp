@@ -171,15 +171,9 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
                       "\n(mass, empty-mass, payload in g; cost, fleet-cost in USD; flight-time in min; field-time in h;\n"
                       "thrust-margin a ratio; drones and devices counts); sorted along the first")
       ->required();
-  sub->add_option("--points", args->job.front.max_points,
-                  "sampled points at most (default 60; two more beside each switch point)")
-      ->check(CLI::Range(2, 100000));
-  sub->add_option("--hv-tolerance", args->job.front.hv_tolerance,
-                  "stop bisecting when the largest open gap is below this share of the hypervolume (default 1e-3)")
-      ->check(CLI::Range(1e-12, 0.5));
-  sub->add_option("--switch-tolerance", args->job.front.switch_tolerance,
-                  "switch points to this share of the range of the objective they lie in (default 1e-6)")
-      ->check(CLI::Range(1e-12, 0.05));
+  add_registered(sub, "pareto.points", args->job.front.max_points);
+  add_registered(sub, "pareto.hv_tolerance", args->job.front.hv_tolerance);
+  add_registered(sub, "pareto.switch_tolerance", args->job.front.switch_tolerance);
   sub->add_option("--range", args->ranges,
                   "NAME=LO:HI, either end optional: the end its constraint holds (a lower flight time, an upper\n"
                   "mass) constrains every point; the other end bounds the sweep; repeatable");
@@ -188,11 +182,9 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
                   "of each objective on the front, 10 % of its range beyond)");
   sub->add_option("--set", args->sets, "KEY.PATH=VALUE: set a formulation key before reading (as for design); repeatable");
   sub->add_option("--catalog", args->catalog_dir, "catalogue folder in place of the formulation's");
-  sub->add_option("--nlp", args->job.front.nlp, "node NLP of the branch-and-bound: none (default, exact bracketing), ipopt, nlopt")
-      ->check(CLI::IsMember({"none", "ipopt", "nlopt"}));
-  sub->add_option("--time-limit", args->job.front.time_limit_s, "wall-clock limit [s] of a design front (default 600; a front it stops is partial, exit status 4)")->check(CLI::PositiveNumber);
-  sub->add_option("--max-drones", args->max_drones, "coupled fronts: drones available (replaces [coupled] max_drones)")
-      ->check(CLI::Range(1, 1000));
+  add_registered(sub, "pareto.nlp", args->job.front.nlp);
+  add_registered(sub, "pareto.time_limit_s", args->job.front.time_limit_s);
+  add_registered(sub, "pareto.max_drones", args->max_drones);
   sub->add_option("--out", args->out_dir, "folder for front.json, front.csv and front.svg (gnuplot; with front.dat, front.gp)");
   sub->add_option("--format", args->format, "table, json or csv")->check(CLI::IsMember({"table", "json", "csv"}));
   return [args]() {

@@ -106,10 +106,7 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--out", args->out_dir,
                   "folder for sensitivity.json, tornado.svg and range-<parameter>.svg (gnuplot), all or none");
   sub->add_option("--format", args->format, "table or json")->check(CLI::IsMember({"table", "json"}));
-  sub->add_option("--nlp", args->nlp,
-                  "solver of the continuous problem for the multipliers: ipopt (default) or nlopt (least-squares\n"
-                  "multipliers on the active set)")
-      ->check(CLI::IsMember({"ipopt", "nlopt"}));
+  add_registered(sub, "sensitivity.nlp", args->nlp);
   return [args]() { return run(*args); };
 });
 

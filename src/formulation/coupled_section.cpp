@@ -3,17 +3,30 @@
 
 #include <fmt/format.h>
 
+#include "core/options.hpp"
+
 namespace heliodrone {
 
 const char* to_string(CoupledSizing s) { return s == CoupledSizing::kSweep ? "sweep" : "design"; }
 const char* to_string(DayRule r) { return r == DayRule::kWorstDay ? "worst-day" : "mean"; }
-const char* to_string(JointObjective o) {
-  switch (o) {
-    case JointObjective::kMinFleetCost: return "min-fleet-cost";
-    case JointObjective::kMinFieldTime: return "min-field-time";
-    case JointObjective::kMaxFlightTime: return "max-flight-time";
-  }
-  return "?";
+namespace {
+constexpr EnumName<JointObjective> kJointObjectives[] = {
+    {JointObjective::kMinFleetCost, "min-fleet-cost"},
+    {JointObjective::kMinFieldTime, "min-field-time"},
+    {JointObjective::kMaxFlightTime, "max-flight-time"},
+};
+}  // namespace
+
+const char* to_string(JointObjective o) { return enum_to_string(kJointObjectives, o).data(); }
+
+std::vector<std::string> joint_objective_names() {
+  std::vector<std::string> names;
+  for (const auto& e : kJointObjectives) names.emplace_back(e.name);
+  return names;
+}
+
+bool joint_objective_from_string(std::string_view name, JointObjective& out) {
+  return enum_from_string(kJointObjectives, name, out);
 }
 
 const char* unit_of(JointObjective o) {
@@ -60,11 +73,8 @@ CoupledSpec read_coupled_section(const TomlTable& root) {
   s.max_cycles_per_day = static_cast<int>(t->integer_or("max_cycles_per_day", s.max_cycles_per_day, 1, 48));
   s.max_drones = static_cast<int>(t->integer_or("max_drones", s.max_drones, 1, 1000));
   s.joint = t->boolean_or("joint", s.joint);
-  const std::string jo = t->choice_or("joint_objective", "min-fleet-cost",
-                                      {"min-fleet-cost", "min-field-time", "max-flight-time"});
-  s.joint_objective = jo == "min-field-time"    ? JointObjective::kMinFieldTime
-                      : jo == "max-flight-time" ? JointObjective::kMaxFlightTime
-                                                : JointObjective::kMinFleetCost;
+  const std::string jo = t->choice_or("joint_objective", "min-fleet-cost", joint_objective_names());
+  (void)joint_objective_from_string(jo, s.joint_objective);  // choice_or allowed only the names
   s.joint_water_span_l = t->number_or("joint_water_span_l", s.joint_water_span_l, Range::closed(0, 10));
   s.max_water_per_device_l = t->number_or("max_water_per_device_l", s.max_water_per_device_l, Range::closed(0, 100));
   s.max_stations = static_cast<int>(t->integer_or("max_stations", s.max_stations, 1, 1000));

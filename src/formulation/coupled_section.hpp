@@ -3,6 +3,7 @@
 // Read with the rest of the formulation (formulation.cpp), in every formulation that has it.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -33,6 +34,9 @@ enum class JointObjective {
   kMaxFlightTime,  // "max-flight-time": hover flight time of the drone [min]
 };
 const char* to_string(JointObjective o);
+// The names, in the enum's order ("min-fleet-cost", ...), and the value of a name (false: none).
+std::vector<std::string> joint_objective_names();
+bool joint_objective_from_string(std::string_view name, JointObjective& out);
 // The unit of joint_value (design/joint.hpp): USD, s, min.
 const char* unit_of(JointObjective o);
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "catalog/catalog_io.hpp"
+#include "core/options.hpp"
 #ifdef HELIODRONE_HAVE_BONMIN
 #include "bonmin/bonmin_solver.hpp"
 #endif
@@ -27,17 +28,13 @@ std::string sense_of(DesignObjective o) { return is_maximised(o) ? "maximise" : 
 }  // namespace
 
 std::string DesignJobOptions::validate() const {
-  if (solver != "bnb" && solver != "enumerate" && solver != "bonmin") {
-    return fmt::format("solver = '{}': must be bnb, enumerate or bonmin", solver);
+  for (auto why : {check_option("design.solver", solver), check_option("design.nlp", nlp),
+                   check_option("design.max_nodes", static_cast<double>(max_nodes)),
+                   check_option("design.time_limit_s", time_limit_s), check_option("design.top", top),
+                   check_option("design.active_tolerance", active_tolerance),
+                   check_option("design.explain_count", explain_count)}) {
+    if (!why.empty()) return why;
   }
-  if (nlp != "ipopt" && nlp != "nlopt" && nlp != "none") return fmt::format("nlp = '{}': must be ipopt, nlopt or none", nlp);
-  if (max_nodes < 1) return fmt::format("max_nodes = {}: must be >= 1", max_nodes);
-  if (!(time_limit_s > 0)) return fmt::format("time_limit_s = {}: must be > 0", time_limit_s);
-  if (top < 1 || top > 10000) return fmt::format("top = {}: must be in [1, 10000]", top);
-  if (!(active_tolerance >= 0 && active_tolerance < 1)) {
-    return fmt::format("active_tolerance = {}: must be in [0, 1)", active_tolerance);
-  }
-  if (explain_count < 0) return fmt::format("explain_count = {}: must be >= 0", explain_count);
   return "";
 }
 

@@ -12,6 +12,7 @@
 
 #include "bnb/leaf_solve.hpp"
 #include "core/error.hpp"
+#include "core/options.hpp"
 #include "nlp/nlp.hpp"
 #include "pareto/front_math.hpp"
 
@@ -27,13 +28,12 @@ const char* to_string(FrontStatus s) {
 }
 
 std::string FrontOptions::validate() const {
-  if (max_points < 2 || max_points > 100000) return fmt::format("points = {}: must be in [2, 100000]", max_points);
-  if (!(hv_tolerance > 0 && hv_tolerance < 1)) return fmt::format("hv tolerance = {}: must be in (0, 1)", hv_tolerance);
-  if (!(switch_tolerance > 0 && switch_tolerance < 0.1)) {
-    return fmt::format("switch tolerance = {}: must be in (0, 0.1)", switch_tolerance);
+  for (auto why : {check_option("pareto.points", max_points), check_option("pareto.hv_tolerance", hv_tolerance),
+                   check_option("pareto.switch_tolerance", switch_tolerance),
+                   check_option("pareto.time_limit_s", time_limit_s), check_option("pareto.nlp", nlp),
+                   check_option("pareto.active_tolerance", active_tolerance)}) {
+    if (!why.empty()) return why;
   }
-  if (!(time_limit_s > 0)) return fmt::format("time limit = {}: must be > 0", time_limit_s);
-  if (nlp != "none" && nlp != "ipopt" && nlp != "nlopt") return fmt::format("nlp = '{}': must be none, ipopt or nlopt", nlp);
   for (const auto& r : ranges) {
     if ((r.lo && !std::isfinite(*r.lo)) || (r.hi && !std::isfinite(*r.hi)) || (r.lo && r.hi && *r.lo > *r.hi)) {
       return fmt::format("range of {}: needs finite numbers with lo <= hi", to_string(r.objective));

@@ -17,9 +17,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <fmt/format.h>
+
 #include "batch/batch.hpp"
 #include "batch/provenance.hpp"
 #include "catalog/catalog_io.hpp"
+#include "core/options.hpp"
 #include "formulation/formulation.hpp"
 #include "jobs/coupled_job.hpp"
 #include "jobs/design_job.hpp"
@@ -125,7 +128,7 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
   }
   if (f->field) {
     heliodrone::jobs::CoupledJobOptions o;
-    o.nlp = nlp.value_or("none");
+    o.nlp = nlp.value_or(std::string(heliodrone::option_record("coupled.nlp").default_text));
     std::optional<heliodrone::Catalog> cat;
     const auto spec = f->coupled.value_or(heliodrone::CoupledSpec{});
     if (spec.sizing == heliodrone::CoupledSizing::kDesign || f->needs_catalog()) {
@@ -140,7 +143,7 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
   if (!f->design) raise(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section", {path, 0, 0, "design"}});
   heliodrone::jobs::DesignJobOptions o;
   o.solver = solver;
-  o.nlp = nlp.value_or("ipopt");
+  o.nlp = nlp.value_or(std::string(heliodrone::option_record("design.nlp").default_text));
   o.top = top;
   o.explain = explain;
   if (auto why = o.validate(); !why.empty()) raise_input(why);
@@ -193,12 +196,19 @@ PYBIND11_MODULE(heliodrone, m) {
       "design(formulation_path, overrides={...}) -> dict; batch(study_path, jobs=N) -> list of dicts.";
   g_error = PyErr_NewException("heliodrone.Error", PyExc_Exception, nullptr);
   m.attr("Error") = py::handle(g_error);
-  m.def("design", &design, py::arg("formulation_path"), py::arg("overrides") = py::dict(), py::arg("solver") = "bnb",
-        py::arg("nlp") = py::none(), py::arg("top") = 1, py::arg("catalog") = py::none(), py::arg("explain") = true,
-        "Solve one formulation (the design optimiser, or the coupled job for a formulation with [field]/[path]).\n"
+  // Keyword defaults and help from the option records (core/options.hpp), as the command line's.
+  const auto& rec = [](const char* id) -> const heliodrone::OptionRecord& { return heliodrone::option_record(id); };
+  const std::string design_doc = fmt::format(
+      "\nsolver: {}; nlp: {} (default {}; {} for the coupled job); top: {}.", rec("design.solver").allowed_text(),
+      rec("design.nlp").allowed_text(), rec("design.nlp").default_text, rec("coupled.nlp").default_text,
+      rec("design.top").allowed_text());
+  m.def("design", &design, py::arg("formulation_path"), py::arg("overrides") = py::dict(),
+        py::arg("solver") = std::string(rec("design.solver").default_text), py::arg("nlp") = py::none(),
+        py::arg("top") = 1, py::arg("catalog") = py::none(), py::arg("explain") = true,
+        ("Solve one formulation (the design optimiser, or the coupled job for a formulation with [field]/[path]).\n"
         "overrides: {\"design.payload.water_g\": 800, \"design.rotors\": [4, 6]} set formulation keys before\n"
         "reading (checked like the file's). Returns the JSON of `heliodrone design --format json` as a dict.\n"
-        "Raises heliodrone.Error (file:line:column) for bad input.");
+        "Raises heliodrone.Error (file:line:column) for bad input." + design_doc).c_str());
   m.def("batch", &batch, py::arg("study_path"), py::arg("jobs") = 1, py::arg("out") = py::none(),
         py::arg("resume") = false, py::arg("shard") = py::none(), py::arg("time_limit_per_case") = py::none(),
         "Run a batch study (heliodrone batch) on `jobs` worker processes. Returns its records (one dict per case,\n"

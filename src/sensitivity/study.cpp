@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/options.hpp"
 #include "sensitivity/flight_leaf_nlp.hpp"
 #include "sensitivity/leaf_nlp.hpp"
 
@@ -180,9 +181,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
                         "max-screening-score flies a fixed list of capacities: it has no continuous optimum to "
                         "differentiate; study another objective");
     }
-    if (options.nlp != "ipopt" && options.nlp != "nlopt") {
-      throw_input_error(SourcePos{"(options)", 0, 0, "nlp"},
-                        fmt::format("nlp = '{}': the multipliers come from ipopt or nlopt", options.nlp));
+    if (auto why = check_option("sensitivity.nlp", options.nlp); !why.empty()) {
+      throw_input_error(SourcePos{"(options)", 0, 0, "nlp"}, why + " (the multipliers come from an NLP solve)");
     }
 
     // The parameters: known, studiable, each once.

@@ -254,12 +254,10 @@ TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
   EXPECT_EQ(a.design.run.charging_s, b.design.run.charging_s);
   EXPECT_EQ(a.design.run.cycles, b.design.run.cycles);
   // The path job has no drone to fly.
-  try {
-    (void)jobs::run_path_job(without->f, jobs::PathJobOptions{});
-    ADD_FAILURE() << "the path job ran a formulation without its drone";
-  } catch (const HeliodroneError& e) {
-    EXPECT_NE(e.error().message.find("[path.legs] mass_kg"), std::string::npos) << e.error().message;
-  }
+  const auto refused = jobs::run_path_job(without->f, jobs::PathJobOptions{});
+  ASSERT_FALSE(refused) << "the path job ran a formulation without its drone";
+  EXPECT_EQ(refused.error().code, ErrorCode::kInvalidInput);
+  EXPECT_NE(refused.error().message.find("[path.legs] mass_kg"), std::string::npos) << refused.error().message;
   // Half a drone, or a battery without one, is refused by name.
   auto half = load_formulation(write_formulation("legs-half.toml", std::string(kThesisDrone) + kField +
                                                                        "energy = \"legs\"\n[path.legs]\nmass_kg = 40\n" +

@@ -44,9 +44,9 @@ DesignJobResult run(const Formulation& f, DesignJobOptions o = {}) {
 
 TEST(DesignJob, AStandAloneMinCostFormulationReturnsADesign) {
   const auto r = run(design("[design]\nobjective = \"min-cost\"\nrequired_flight_time_min = 30\nrotors = [4, 6]\n"));
-  ASSERT_TRUE(r.call.ok) << r.call.message;
+  ASSERT_TRUE(r.call.ok()) << r.call.message();
   ASSERT_TRUE(r.has_design()) << r.summary.message;
-  EXPECT_EQ(r.exit_status(), 0);
+  EXPECT_EQ(r.outcome(), heliodrone::Outcome::kDone);
   const auto& d = *r.summary.design;
   EXPECT_GE(d.check.flight_time_min, 30 - 1e-9);
   EXPECT_NEAR(d.check.cost_usd, r.summary.objective, 1e-9);
@@ -126,8 +126,8 @@ TEST(DesignJob, ACallThatCannotRunIsReportedApartFromTheModelsOutcome) {
   DesignJobOptions o;
   o.solver = "simplex";
   const auto r = run(design("[design]\n"), o);
-  EXPECT_FALSE(r.call.ok);
-  EXPECT_EQ(r.exit_status(), 2);
+  EXPECT_FALSE(r.call.ok());
+  EXPECT_EQ(r.outcome(), heliodrone::Outcome::kInvalidInput);
   const auto j = r.to_json();
   EXPECT_EQ(j["call"]["status"], "error");
   EXPECT_TRUE(j["status"].is_null());
@@ -155,7 +155,7 @@ TEST(DesignJob, TheChosenModelsAreFlownAndShown) {
   DesignJobOptions b;
   b.solver = "bonmin";
   const auto refused = run(design(body), b);
-  EXPECT_FALSE(refused.call.ok);
+  EXPECT_FALSE(refused.call.ok());
 }
 
 // The constraints beyond hover reach the design output (table and JSON rows) like any other,
@@ -175,9 +175,9 @@ TEST(DesignJob, ConstraintsBeyondHoverAreShownAndRefusedByBonmin) {
   DesignJobOptions b;
   b.solver = "bonmin";
   const auto refused = run(design(body), b);
-  EXPECT_FALSE(refused.call.ok);
-  if (refused.call.message.find("not built") == std::string::npos) {
-    EXPECT_NE(refused.call.message.find("beyond hover"), std::string::npos) << refused.call.message;
+  EXPECT_FALSE(refused.call.ok());
+  if (refused.call.message().find("not built") == std::string::npos) {
+    EXPECT_NE(refused.call.message().find("beyond hover"), std::string::npos) << refused.call.message();
   }
 }
 
@@ -257,14 +257,16 @@ TEST(DesignJob, TheOtherJobsRunFromTheLibrary) {
   auto f = load_formulation(kSource + "/formulations/thesis-table-4-4.toml");
   ASSERT_TRUE(f);
   const auto sweep = run_sweep_job(*f, nullptr, SweepJobOptions{});
-  EXPECT_FALSE(sweep.result.rows.empty());
-  EXPECT_TRUE(sweep.to_json().is_array());
+  ASSERT_TRUE(sweep) << sweep.error().to_string();
+  EXPECT_FALSE(sweep->result.rows.empty());
+  EXPECT_TRUE(sweep->to_json().is_array());
 
   auto field = load_formulation(kSource + "/formulations/thesis-field.toml");
   ASSERT_TRUE(field);
   const auto path = run_path_job(*field, PathJobOptions{});
-  ASSERT_TRUE(path.run);
-  EXPECT_EQ(path.to_json()["heliostats"], 540);
+  ASSERT_TRUE(path) << path.error().to_string();
+  ASSERT_TRUE(path->run);
+  EXPECT_EQ(path->to_json()["heliostats"], 540);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ TEST_P(PlantFormulation, MainJobMeetsThePeriodWithTheFewestDrones) {
   o.joint = plant.joint;
   auto job = run_coupled(file, {}, o);
   ASSERT_TRUE(job) << job.error().to_string();
-  ASSERT_EQ(job->exit_status(), 0) << job->message;
+  ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const CoupledReport& r = job->report;
   const Field& field = *job->field;
   ASSERT_EQ(static_cast<int>(field.heliostats.size()), plant.heliostats);
@@ -141,7 +141,7 @@ TEST(SyntheticPlant, AFixedFleetNeverLowersTheTankBelowOneMirrorsNeed) {
   auto job = run_coupled(synthetic_formulation(),
                          {{"path.drones", "3"}, {"coupled.max_water_per_device_l", "0"}}, o);
   ASSERT_TRUE(job) << job.error().to_string();
-  ASSERT_EQ(job->exit_status(), 0) << job->message;
+  ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const PointEvaluation& pe = job->report.loop.design;
   EXPECT_GE(pe.water_l, 0.03 * 100 - 1e-9);
   EXPECT_EQ(pe.drones, 3);  // [path] drones is the least the loop uses
@@ -152,7 +152,7 @@ TEST(SyntheticPlant, AFixedFleetNeverLowersTheTankBelowOneMirrorsNeed) {
   // A 2 L largest tank: each heliostat in two fills of 1.5 L, the tank between one fill and 2 L.
   auto two = run_coupled(synthetic_formulation(), {{"path.drones", "3"}, {"coupled.max_water_per_device_l", "2"}}, o);
   ASSERT_TRUE(two) << two.error().to_string();
-  ASSERT_EQ(two->exit_status(), 0) << two->message;
+  ASSERT_EQ(two->outcome(), heliodrone::Outcome::kDone) << two->message;
   EXPECT_GE(two->report.loop.design.water_l, 1.5 - 1e-9);
   EXPECT_LE(two->report.loop.design.water_l, 2.0 + 1e-9);
   EXPECT_EQ(two->report.final_run.multi_fill_heliostats, 120);
@@ -166,7 +166,7 @@ TEST(SyntheticPlant, TheJointSearchTriesTheListedDevicesAndStationsOnly) {
                           {"coupled.max_stations", "3"}},
                          {});
   ASSERT_TRUE(job) << job.error().to_string();
-  ASSERT_EQ(job->exit_status(), 0) << job->message;
+  ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const CoupledReport& r = job->report;
   ASSERT_TRUE(r.joint && r.joint->best);
   const PointEvaluation& best = *r.joint->best;
@@ -211,7 +211,7 @@ TEST(SyntheticPlant, ARelocationLongerThanABatteryAddsAStationInsteadOfFailing) 
   auto job = run_coupled(synthetic_formulation(),
                          {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "4"}}, o);
   ASSERT_TRUE(job) << job.error().to_string();
-  ASSERT_EQ(job->exit_status(), 0) << job->message;
+  ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const CoupledReport& r = job->report;
   EXPECT_GE(r.loop.design.stations, 2);
   bool added = false;
@@ -224,7 +224,7 @@ TEST(SyntheticPlant, ARelocationLongerThanABatteryAddsAStationInsteadOfFailing) 
   auto one = run_coupled(synthetic_formulation(),
                          {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "1"}}, o);
   ASSERT_TRUE(one) << one.error().to_string();
-  EXPECT_EQ(one->exit_status(), 3);
+  EXPECT_EQ(one->outcome(), heliodrone::Outcome::kInfeasible);
   EXPECT_NE(one->message.find("relocation"), std::string::npos) << one->message;
 }
 

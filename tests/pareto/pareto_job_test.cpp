@@ -70,7 +70,7 @@ void expect_points_rerun(const pareto::DesignFront& f, const std::vector<Overrid
 
 TEST(ParetoJob, ShippedMassFlightTimeFrontSpansTenMinutesToTheLongestFlight) {
   const auto& r = shipped_front();
-  ASSERT_TRUE(r.call.ok) << r.call.message;
+  ASSERT_TRUE(r.call.ok()) << r.call.message();
   ASSERT_EQ(r.status(), pareto::FrontStatus::kFront) << r.design.message;
   const auto& f = r.design;
   ASSERT_GE(f.points.size(), 20u);
@@ -111,7 +111,7 @@ TEST(ParetoJob, TargetsNoDroneReachesEndTheFrontAndSayWhere) {
   o.objectives = "mass,flight-time";
   o.front.ranges = {{ParetoObjective::kFlightTime, 10.0, 90.0}};
   auto r = run_pareto(k40, kFront, o);
-  ASSERT_TRUE(r && r->call.ok);
+  ASSERT_TRUE(r && r->call.ok());
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront);
   bool said = false;
   for (const auto& e : r->design.ends) {
@@ -124,9 +124,9 @@ TEST(ParetoJob, TargetsNoDroneReachesEndTheFrontAndSayWhere) {
   // A floor no drone reaches: no front, status infeasible (exit 3), with the reason.
   o.front.ranges = {{ParetoObjective::kFlightTime, 80.0, std::nullopt}};
   auto none = run_pareto(k40, kFront, o);
-  ASSERT_TRUE(none && none->call.ok);
+  ASSERT_TRUE(none && none->call.ok());
   EXPECT_EQ(none->status(), pareto::FrontStatus::kInfeasible);
-  EXPECT_EQ(none->exit_status(), 3);
+  EXPECT_EQ(none->outcome(), heliodrone::Outcome::kInfeasible);
   EXPECT_FALSE(none->design.infeasible_constraints.empty());
 }
 
@@ -136,17 +136,17 @@ TEST(ParetoJob, BadObjectivesAreRefusedWithTheValidNames) {
     o.objectives = bad;
     auto r = run_pareto(k40, kFront, o);
     ASSERT_TRUE(r);
-    EXPECT_FALSE(r->call.ok) << bad;
-    EXPECT_EQ(r->exit_status(), 2) << bad;
+    EXPECT_FALSE(r->call.ok()) << bad;
+    EXPECT_EQ(r->outcome(), heliodrone::Outcome::kInvalidInput) << bad;
   }
   ParetoJobOptions o;
   o.objectives = "mass,speed";
   auto r = run_pareto(k40, kFront, o);
-  EXPECT_NE(r->call.message.find("thrust-margin"), std::string::npos) << r->call.message;
+  EXPECT_NE(r->call.message().find("thrust-margin"), std::string::npos) << r->call.message();
   // Coupled objectives need a field.
   o.objectives = "fleet-cost,field-time";
   r = run_pareto(k40, kFront, o);
-  EXPECT_FALSE(r->call.ok);
+  EXPECT_FALSE(r->call.ok());
 }
 
 // Under the data propulsion with the lipo battery (the default for new formulations):
@@ -162,7 +162,7 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
   o.front.max_points = 30;
   auto r = run_pareto(k40, over, o);
   ASSERT_TRUE(r) << r.error().to_string();
-  ASSERT_TRUE(r->call.ok) << r->call.message;
+  ASSERT_TRUE(r->call.ok()) << r->call.message();
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront) << r->design.message;
   const auto& f = r->design;
   ASSERT_GE(f.points.size(), 20u);
@@ -200,7 +200,7 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
   o.objectives = "mass,payload";
   o.front.max_points = 4;
   auto payload = run_pareto(k40, four, o);
-  ASSERT_TRUE(payload && payload->call.ok);
+  ASSERT_TRUE(payload && payload->call.ok());
   ASSERT_EQ(payload->status(), pareto::FrontStatus::kFront);
   EXPECT_EQ(payload->design.optimised, ParetoObjective::kPayload);
   EXPECT_NEAR(payload->design.points.front().values[1], 2800.0, 1e-3);
@@ -214,7 +214,7 @@ TEST(ParetoJob, APayloadFrontOnSteppedCapacitiesIsMadeOfCurves) {
   ParetoJobOptions o;
   o.objectives = "mass,payload";
   auto r = run_pareto(k40, {}, o);
-  ASSERT_TRUE(r && r->call.ok);
+  ASSERT_TRUE(r && r->call.ok());
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront);
   const auto& f = r->design;
   EXPECT_FALSE(f.finite);
@@ -247,7 +247,7 @@ TEST(ParetoJob, TheHypervolumeCountsTheCurves) {
   o.front.max_points = 300;
   o.front.hv_tolerance = 1e-6;
   auto fine = run_pareto(k40, {}, o);
-  ASSERT_TRUE(coarse && coarse->call.ok && fine && fine->call.ok);
+  ASSERT_TRUE(coarse && coarse->call.ok() && fine && fine->call.ok());
   const auto& a = coarse->design.hypervolume;
   const auto& b = fine->design.hypervolume;
   ASSERT_EQ(a.reference, b.reference);
@@ -263,7 +263,7 @@ TEST(ParetoJob, TheHypervolumeCountsTheCurves) {
   o = {};
   o.objectives = "mass,flight-time";
   auto stepped = run_pareto(k40, {}, o);
-  ASSERT_TRUE(stepped && stepped->call.ok);
+  ASSERT_TRUE(stepped && stepped->call.ok());
   const auto& h = stepped->design.hypervolume;
   EXPECT_FALSE(h.counts_curves);
   EXPECT_EQ(h.value, h.points);
@@ -275,7 +275,7 @@ TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
   o.objectives = "mass,flight-time,cost";
   o.front.max_points = 40;
   auto r = run_pareto(k40, kFront, o);
-  ASSERT_TRUE(r && r->call.ok);
+  ASSERT_TRUE(r && r->call.ok());
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront);
   EXPECT_GE(r->design.points.size(), 10u);
   EXPECT_NEAR(r->design.hypervolume.value, r->design.hypervolume.ours, 1e-9 * r->design.hypervolume.value);
@@ -283,7 +283,7 @@ TEST(ParetoJob, ThreeObjectivesAndThePayloadFront) {
   o.objectives = "mass,payload";
   o.front.max_points = 30;
   r = run_pareto(k40, kFront, o);
-  ASSERT_TRUE(r && r->call.ok);
+  ASSERT_TRUE(r && r->call.ok());
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront);
   EXPECT_EQ(r->design.optimised, ParetoObjective::kPayload);
   EXPECT_NEAR(r->design.points.front().values[1], 2800.0, 1e-3) << "the lightest drone carries the devices only";
@@ -295,7 +295,7 @@ TEST(ParetoJob, CoupledFrontHoldsTheJointSearchsOptima) {
   o.objectives = "fleet-cost,field-time";
   o.max_drones = 2;
   auto r = run_pareto(f, {}, o);
-  ASSERT_TRUE(r && r->call.ok) << (r ? r->call.message : r.error().to_string());
+  ASSERT_TRUE(r && r->call.ok()) << (r ? r->call.message() : r.error().to_string());
   ASSERT_EQ(r->status(), pareto::FrontStatus::kFront) << r->coupled_front.message;
   const auto& front = r->coupled_front;
   ASSERT_GE(front.points.size(), 2u);
