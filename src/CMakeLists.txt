@@ -41,6 +41,13 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(heliodrone_lib PRIVATE HELIODRONE_HAVE_MPI=1)
 endif()
 
+# toml++ and nlohmann-json each preprocess to some 100 000 lines, and most of the library's
+# translation units include both (through the problem's and the jobs' headers): parsed once.
+if(HELIODRONE_PCH)
+  target_precompile_headers(heliodrone_lib PRIVATE <toml++/toml.h> <nlohmann/json.hpp> <fmt/format.h>
+                            <algorithm> <functional> <map> <memory> <optional> <string> <vector>)
+endif()
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(heliodrone ${cli_sources})
 target_link_libraries(heliodrone PRIVATE heliodrone_lib CLI11::CLI11 fmt::fmt)

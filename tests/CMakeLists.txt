@@ -13,6 +13,11 @@ target_compile_definitions(heliodrone_tests PRIVATE
   HELIODRONE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   HELIODRONE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(heliodrone_tests heliodrone)
+if(HELIODRONE_PCH)
+  target_precompile_headers(heliodrone_tests PRIVATE <gtest/gtest.h> <gmock/gmock.h> <toml++/toml.h>
+                            <nlohmann/json.hpp> <fmt/format.h> <algorithm> <functional> <map> <memory> <optional>
+                            <string> <vector>)
+endif()
 gtest_discover_tests(heliodrone_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # A library user's project built against the installed tree (find_package(heliodrone)).
