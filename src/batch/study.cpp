@@ -83,7 +83,7 @@ struct Reader {
       throw_input_error(where, fmt::format("'{}': keys inside arrays of tables cannot be varied", path));
     }
     const KeyDoc* doc = find_key_doc(path);
-    if (!doc) throw_input_error(where, fmt::format("'{}' is not a formulation key (see formulations/REFERENCE.md)", path));
+    if (!doc) throw_input_error(where, fmt::format("'{}' is not a formulation key (see docs/reference.md)", path));
     if (std::string_view(doc->type) == "table" || std::string_view(doc->type) == "array of tables") {
       throw_input_error(where, fmt::format("'{}' is a table; vary one of its keys", path));
     }

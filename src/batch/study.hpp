@@ -1,7 +1,7 @@
 #pragma once
 // A batch study: a base formulation, the formulation keys varied (by key path) and the design of
 // experiments that makes cases of them, how each case is solved and what its record keeps. The
-// study file's keys are in study_keys.cpp (formulations/REFERENCE.md, "Batch study reference").
+// study file's keys are in study_keys.cpp (docs/reference.md, "Batch study reference").
 //
 // Reading checks everything that needs no formulation: the file's keys and types, every key path
 // against the formulation reference, ranges, distributions, the case list's columns, numbers

@@ -2,7 +2,7 @@
 // The batch study file's keys: one table that the study reader is held to (its KeyRegistry: a
 // reader asking for an undocumented key, or checking a number against another range, fails as a
 // bug) and that the generated reference prints beside the formulation's (`heliodrone
-// reference`, formulations/REFERENCE.md).
+// reference`, docs/reference.md).
 
 #include <span>
 #include <string>

@@ -145,7 +145,7 @@ CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {
   auto* sub = app.add_subcommand(
       "batch",
       "Run a batch study: one base formulation solved for many cases (parameters by formulation key path;\n"
-      "full factorial, Latin hypercube or a case list; formulations/REFERENCE.md, \"Batch study reference\").\n"
+      "full factorial, Latin hypercube or a case list; docs/reference.md, \"Batch study reference\").\n"
       "Writes DIR/cases.jsonl (one record per case: case, inputs, status, objective, design, performance,\n"
       "constraints, seconds, provenance), DIR/cases.csv (the same, flat) and DIR/batch.json, and prints a\n"
       "summary. cases.jsonl is an append-only ledger while the batch runs (every finished case is on disk at\n"

@@ -153,7 +153,7 @@ CommandRegistration reg(20, [](CLI::App& app) -> std::function<int()> {
       "1 solver failure, no convergence, or gnuplot missing with --out.");
   sub->add_option("FORMULATION", args->formulation,
                   "formulation TOML file with a [design] section (and [field]/[path] for the coupled job);\n"
-                  "every key is in formulations/REFERENCE.md")
+                  "every key is in docs/reference.md")
       ->required();
   sub->add_option("--set", args->sets,
                   "KEY.PATH=VALUE: set a formulation key before reading (the value in TOML), e.g.\n"

@@ -3,7 +3,7 @@
 // (highs/lp_data/HighsOptions.h): a name, a type, the allowed range or choices, the default and
 // what it does. Every place that takes an option reads it from here: the library's
 // Options::validate(), the command line's flags and their help, a batch study's [solver] keys,
-// the Python module's keywords and the generated reference (REFERENCE.md). The formulation's
+// the Python module's keywords and the generated reference (docs/reference.md). The formulation's
 // own keys have their table in formulation/reference.cpp.
 
 #include <span>
@@ -42,7 +42,7 @@ const OptionRecord& option_record(std::string_view id);
 std::string check_option(std::string_view id, double value);
 std::string check_option(std::string_view id, std::string_view value);
 
-// The reference of every option, by job (the end of REFERENCE.md, which a test holds equal).
+// The reference of every option, by job (the end of docs/reference.md, which a test holds equal).
 std::string options_reference_markdown();
 
 // Names of an enumeration's values, in one table per enumeration (Ceres' StringTo.../...ToString):

@@ -3,7 +3,7 @@
 // default, allowed range and meaning. This one table is what the readers are held to (the
 // document's key registry: a reader that asks for an undocumented key, or checks a number
 // against another range than the documented one, fails as a bug) and what the generated
-// reference (formulations/REFERENCE.md, `heliodrone reference`) prints.
+// reference (docs/reference.md, `heliodrone reference`) prints.
 //
 // Paths are dotted from the root; "[]" marks an array of tables, "*" a table of user-named
 // tables (design.batteries.lines.NAME).
@@ -32,7 +32,7 @@ std::span<const KeyDoc> formulation_keys();
 const KeyDoc* find_key_doc(std::string_view path);
 // The registry the formulation reader runs under.
 KeyRegistry formulation_key_registry();
-// The reference as Markdown (formulations/REFERENCE.md is this text; a test holds them equal).
+// The reference as Markdown (docs/reference.md is this text; a test holds them equal).
 std::string formulation_reference_markdown();
 // A key table as Markdown: one "## [section]" table per top-level section, in table order
 // (the formulation's above; the batch study file's, src/batch/study_keys.cpp, the same way).

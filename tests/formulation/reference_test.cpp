@@ -1,5 +1,5 @@
 // The formulation reference names every key the reader accepts and nothing else: the shipped
-// formulations/REFERENCE.md is the generated text; a corpus of formulations that loads cleanly
+// docs/reference.md is the generated text; a corpus of formulations that loads cleanly
 // holds every documented key; a reader asking for an undocumented key, or checking a number
 // against another range, fails as a bug; the defaults the reader falls back to are the
 // documented ones.
@@ -54,9 +54,9 @@ std::vector<fs::path> corpus_files() {
 }
 
 TEST(Reference, TheShippedFileIsTheGeneratedText) {
-  const std::string shipped = slurp(fs::path(HELIODRONE_SOURCE_DIR) / "formulations" / "REFERENCE.md");
+  const std::string shipped = slurp(fs::path(HELIODRONE_SOURCE_DIR) / "docs" / "reference.md");
   EXPECT_EQ(shipped, batch::reference_markdown())  // the formulation reference, then the batch study's
-      << "regenerate it: build/heliodrone reference > formulations/REFERENCE.md";
+      << "regenerate it: build/heliodrone reference > docs/reference.md";
 }
 
 TEST(Reference, EveryDocumentedKeyIsAcceptedByTheReader) {
