@@ -6,8 +6,8 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(heliodrone 0.1 CONFIG REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE heliodrone::heliodrone)
-# The README's library snippet, extracted by run.sh: it must compile and run as printed.
-if(DEFINED README_SNIPPET)
-  add_executable(readme_snippet ${README_SNIPPET})
-  target_link_libraries(readme_snippet PRIVATE heliodrone::heliodrone)
+# The library snippet of docs/library.md, extracted by run.sh: it must compile and run as printed.
+if(DEFINED LIBRARY_SNIPPET)
+  add_executable(library_snippet ${LIBRARY_SNIPPET})
+  target_link_libraries(library_snippet PRIVATE heliodrone::heliodrone)
 endif()

@@ -1,5 +1,5 @@
-// The README's library example: a design job on a formulation, one key overridden, then the
-// same built problem re-solved with another water mass.
+// The library example of docs/library.md: a design job on a formulation, one key overridden,
+// then the same built problem re-solved with another water mass.
 #include <iostream>
 
 #include <heliodrone/catalog/catalog_io.hpp>

@@ -6,15 +6,15 @@ build=$1 source=$2
 work=$build/consumer-test
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-# The README's C++ snippet (its one ```cpp block), as printed.
+# The library example of docs/library.md (its one ```cpp block), as printed.
 mkdir -p "$work/snippet"
-awk '/^```cpp$/ {inside = 1; next} /^```$/ {inside = 0} inside' "$source/README.md" > "$work/snippet/main.cpp"
+awk '/^```cpp$/ {inside = 1; next} /^```$/ {inside = 0} inside' "$source/docs/library.md" > "$work/snippet/main.cpp"
 if ! grep -q "int main" "$work/snippet/main.cpp"; then
-  echo "README.md has no C++ snippet with a main()" >&2
+  echo "docs/library.md has no C++ snippet with a main()" >&2
   exit 1
 fi
 cmake -S "$source/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
-  -DREADME_SNIPPET="$work/snippet/main.cpp" >/dev/null
+  -DLIBRARY_SNIPPET="$work/snippet/main.cpp" >/dev/null
 cmake --build "$work/build" >/dev/null
 # The installed headers must not need the source tree.
 if grep -rq "$source/src" "$work/build/CMakeFiles/consumer.dir/flags.make"; then
@@ -22,9 +22,9 @@ if grep -rq "$source/src" "$work/build/CMakeFiles/consumer.dir/flags.make"; then
   exit 1
 fi
 # The snippet names formulations/ relative to the repository root; its last line is the label.
-(cd "$source" && "$work/build/readme_snippet" > "$work/snippet/out.txt")
+(cd "$source" && "$work/build/library_snippet" > "$work/snippet/out.txt")
 if ! tail -n 1 "$work/snippet/out.txt" | grep -q "tmotor-"; then
-  echo "the README snippet ran but printed no design label" >&2
+  echo "the docs/library.md snippet ran but printed no design label" >&2
   exit 1
 fi
 # The Python module, when the build made one, is installed with the rest and imports from there.
