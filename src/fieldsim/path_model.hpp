@@ -3,7 +3,7 @@
 // drones, each serving k cleaning devices, event by event. Pure library code: no I/O; the
 // timeline is a vector of events that src/report writes as CSV or draws as SVG.
 //
-// What the simulation does (README "Flight-path model" explains the choices):
+// What the simulation does (docs/guide.md "Flight-path model" explains the choices):
 //  - the field's visiting order is cut into sets of k consecutive mirrors; device j cleans the
 //    j-th mirror of every set;
 //  - the drone waits (docked, landed) until device j has finished, takes off, flies to it,

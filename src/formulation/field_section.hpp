@@ -2,8 +2,8 @@
 // [field] and [path]: the heliostat field and the flight-path scenario.
 //
 // [field] kind = "heliopod" (default), "radial-stagger" or "file"; each kind reads its own keys
-// (README "Flight-path model" lists them) and refuses the others as unknown. [path] holds the
-// simulation's PathParams: scenario, devices, water, times, station, order, charging.
+// (docs/guide.md "Heliostat fields" lists them) and refuses the others as unknown. [path] holds
+// the simulation's PathParams: scenario, devices, water, times, station, order, charging.
 
 #include <map>
 #include <optional>

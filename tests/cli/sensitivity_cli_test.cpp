@@ -123,7 +123,7 @@ TEST(SensitivityCli, StudiesTheCoupledJobsFinalDrone) {
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["subject"], "the coupled job's final drone");
-  // The loop's fixed point (README: 0.8 L, 40 min, a hexacopter of MN7005 motors).
+  // The loop's fixed point (docs/guide.md: 0.8 L, 40 min, a hexacopter of MN7005 motors).
   EXPECT_NEAR(j["coupled"]["water_per_device_l"].get<double>(), 0.8, 1e-9);
   EXPECT_NEAR(j["coupled"]["design_flight_time_min"].get<double>(), 40, 1e-9);
   EXPECT_EQ(j["design"]["rotors"], 6);

@@ -24,7 +24,7 @@ class Design(unittest.TestCase):
         r = heliodrone.design(FORMULATION, overrides={"design.payload.water_g": 800})
         self.assertIsInstance(r, dict)
         self.assertEqual(r["status"], "optimal")
-        self.assertAlmostEqual(r["objective"]["value"], 12.1974, places=4)  # README: AUW 12 197 g
+        self.assertAlmostEqual(r["objective"]["value"], 12.1974, places=4)  # docs/guide.md: AUW 12 197 g
         self.assertEqual(r["design"]["motor"], "tmotor-mn701s-kv135")
         self.assertEqual(r["formulation"]["overrides"], {"design.payload.water_g": "800"})
 
