@@ -7,8 +7,6 @@
 
 namespace heliodrone {
 
-const char* to_string(PairingMode m) { return m == PairingMode::kRule ? "rule" : "combinations"; }
-
 namespace {
 
 std::vector<int> read_counts(const TomlTable& t, const char* key, std::vector<int> fallback, int lo, int hi) {
