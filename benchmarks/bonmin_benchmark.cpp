@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <heliodrone/config.hpp>
+
 #include "bnb/problem.hpp"
 #include "bnb/solver.hpp"
 #include "catalog/catalog_io.hpp"

@@ -6,7 +6,7 @@ if(NOT BONMIN_FOUND)
 endif()
 add_executable(heliodrone_tests ${test_sources})
 target_include_directories(heliodrone_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(heliodrone_tests PRIVATE heliodrone_lib fmt::fmt GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(heliodrone_tests PRIVATE heliodrone_internal fmt::fmt GTest::gtest GTest::gtest_main GTest::gmock)
 target_compile_definitions(heliodrone_tests PRIVATE
   HELIODRONE_BINARY="$<TARGET_FILE:heliodrone>"
   HELIODRONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

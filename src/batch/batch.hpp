@@ -21,20 +21,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../core/expected.hpp"
 #include "case_runner.hpp"
 #include "study.hpp"
 
 namespace heliodrone::batch {
 
-struct BatchProgress {
+struct HELIODRONE_EXPORT BatchProgress {
   std::size_t done = 0, total = 0;  // of this run (a resume counts what was there as done)
   double seconds = 0;
   double cases_per_s = 0;
   double seconds_left = 0;  // estimate
 };
 
-struct BatchOptions {
+struct HELIODRONE_EXPORT BatchOptions {
   int jobs = 1;                 // worker processes (1: this process solves)
   std::string out_dir;          // "": no files, the records are only returned
   bool resume = false;          // continue the batch in out_dir
@@ -48,7 +50,7 @@ struct BatchOptions {
   std::string validate() const;
 };
 
-struct BatchSummary {
+struct HELIODRONE_EXPORT BatchSummary {
   std::string study;
   std::size_t cases = 0;       // of the study
   std::size_t shard_cases = 0; // of this shard
@@ -72,13 +74,13 @@ struct BatchSummary {
   std::string to_text() const;  // the summary `heliodrone batch` prints
 };
 
-struct BatchResult {
+struct HELIODRONE_EXPORT BatchResult {
   BatchSummary summary;
   std::vector<nlohmann::ordered_json> records;  // sorted by case id (all done, previous included)
 };
 
 // One worker's channel, as the manager sees it (local, fork pool, MPI).
-class Workers {
+class HELIODRONE_EXPORT Workers {
  public:
   virtual ~Workers() = default;
   virtual int count() const = 0;
@@ -97,15 +99,15 @@ class Workers {
 
 // Runs the study with a ready CaseRunner (the manager's) on `workers` (nullptr: chosen by
 // options.jobs: this process, or a fork pool).
-Expected<BatchResult> run_batch(const Study& study, const BatchOptions& options);
-Expected<BatchResult> run_batch(CaseRunner& runner, const BatchOptions& options, Workers* workers);
+HELIODRONE_EXPORT Expected<BatchResult> run_batch(const Study& study, const BatchOptions& options);
+HELIODRONE_EXPORT Expected<BatchResult> run_batch(CaseRunner& runner, const BatchOptions& options, Workers* workers);
 
 // Joins the output folders of the shards of one study (each complete; together every case
 // exactly once) into `out_dir`.
-Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const std::string& out_dir);
+HELIODRONE_EXPORT Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 // The fork pool (batch_pool.cpp): `n` worker processes forked from this one, each with a copy
 // of `runner` (which this process then leaves unused).
-std::unique_ptr<Workers> fork_workers(CaseRunner& runner, int n);
+HELIODRONE_EXPORT std::unique_ptr<Workers> fork_workers(CaseRunner& runner, int n);
 
 }  // namespace heliodrone::batch

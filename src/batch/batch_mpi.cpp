@@ -6,6 +6,8 @@
 #include <string>
 #include <thread>
 
+#include <heliodrone/config.hpp>
+
 #ifdef HELIODRONE_HAVE_MPI
 #include <mpi.h>
 #endif

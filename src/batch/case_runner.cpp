@@ -6,6 +6,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <heliodrone/config.hpp>
 
 #include "batch/provenance.hpp"
 #include "catalog/catalog_io.hpp"
@@ -63,7 +64,7 @@ Expected<json> study_provenance(const Study& study, const Formulation& base, con
   auto formulation_hash = sha256_file(base.file);
   if (!formulation_hash) return formulation_hash.error();
   json p;
-  p["heliodrone"] = heliodrone_version();
+  p["heliodrone"] = kVersion;
   p["study"] = {{"name", study.name}, {"sha256", *study_hash}};
   if (!study.cases_file.empty()) {
     auto h = sha256_file(study.cases_file);

@@ -48,11 +48,6 @@ Expected<std::string> slurp(const fs::path& path) {
 
 }  // namespace
 
-#ifndef HELIODRONE_VERSION
-#define HELIODRONE_VERSION "unknown"
-#endif
-const char* heliodrone_version() { return HELIODRONE_VERSION; }
-
 std::string sha256_hex(std::string_view data) {
   Sha256 h;
   h.add(data);

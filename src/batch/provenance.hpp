@@ -1,5 +1,5 @@
 #pragma once
-// Where a batch record came from: the program's version and the SHA-256 of every file its answer
+// Where a batch record came from: the SHA-256 of every file its answer
 // depends on (study, case list, formulation, catalogue), with the solver and its options, so a
 // record read later says exactly what produced it and a resumed or merged batch can refuse a
 // ledger written from other inputs. SHA-256 by OpenSSL's libcrypto.
@@ -11,8 +11,6 @@
 
 namespace heliodrone::batch {
 
-// The program's version (the CMake project version).
-const char* heliodrone_version();
 // Lower-case hex SHA-256 of a text.
 std::string sha256_hex(std::string_view data);
 // Of a file's bytes; kIo when it cannot be read.

@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include <heliodrone/export.hpp>
+
 #include "../physics/battery.hpp"
 
 namespace heliodrone {
 
-struct Motor {
+struct HELIODRONE_EXPORT Motor {
   std::string id;     // unique in the catalogue, e.g. "tmotor-u13ii-kv130"
   std::string maker;  // "T-Motor", "KDE Direct"
   std::string model;  // maker's name
@@ -28,7 +30,7 @@ struct Motor {
   std::string source;
 };
 
-struct Propeller {
+struct HELIODRONE_EXPORT Propeller {
   std::string id;
   std::string maker;
   std::string model;
@@ -42,7 +44,7 @@ struct Propeller {
 };
 
 // One throttle step of a manufacturer thrust test.
-struct ThrustPoint {
+struct HELIODRONE_EXPORT ThrustPoint {
   double throttle_pct = 0;
   double thrust_g = 0;
   double power_w = 0;                 // electrical input power
@@ -52,7 +54,7 @@ struct ThrustPoint {
 };
 
 // A motor with a propeller at a test voltage, with its thrust data sorted by throttle.
-struct Combination {
+struct HELIODRONE_EXPORT Combination {
   std::string id;
   std::string motor_id;
   std::string propeller_id;
@@ -63,7 +65,7 @@ struct Combination {
   std::string source;
 };
 
-struct BatteryPack {
+struct HELIODRONE_EXPORT BatteryPack {
   std::string id;
   std::string maker;
   std::string model;
@@ -76,7 +78,7 @@ struct BatteryPack {
   std::string source;
 };
 
-struct Esc {
+struct HELIODRONE_EXPORT Esc {
   std::string id;
   std::string maker;
   std::string model;
@@ -89,7 +91,7 @@ struct Esc {
   std::string source;
 };
 
-struct Catalog {
+struct HELIODRONE_EXPORT Catalog {
   std::string directory;  // where it was loaded from ("" when built in memory)
   std::vector<Motor> motors;
   std::vector<Propeller> propellers;

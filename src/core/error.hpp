@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <heliodrone/export.hpp>
+
 namespace heliodrone {
 
 enum class ErrorCode {
@@ -15,7 +17,7 @@ enum class ErrorCode {
   kInternal,      // a bug
 };
 
-const char* to_string(ErrorCode code);
+HELIODRONE_EXPORT const char* to_string(ErrorCode code);
 
 // How a call ended, the one list every job reports (its result's outcome(), or the code of the
 // Error it returns) and the command line maps to exit statuses (cli/exit_status.cpp).
@@ -27,11 +29,11 @@ enum class Outcome {
   kFailed,        // a solver, I/O or internal failure, or a limit reached with no result
 };
 
-const char* to_string(Outcome outcome);
-Outcome outcome_of(ErrorCode code);
+HELIODRONE_EXPORT const char* to_string(Outcome outcome);
+HELIODRONE_EXPORT Outcome outcome_of(ErrorCode code);
 
 // A position in an input: file, 1-based line and column (0 when unknown), and the field or key.
-struct SourcePos {
+struct HELIODRONE_EXPORT SourcePos {
   std::string file;
   int line = 0;
   int column = 0;
@@ -41,7 +43,7 @@ struct SourcePos {
   std::string to_string() const;
 };
 
-struct Error {
+struct HELIODRONE_EXPORT Error {
   ErrorCode code = ErrorCode::kInternal;
   std::string message;
   SourcePos where;
@@ -52,7 +54,7 @@ struct Error {
 
 // Thrown inside loaders and models, caught at the boundary (CLI, solver callbacks) and turned
 // into an Error. Never let it cross a C callback.
-class HeliodroneError : public std::runtime_error {
+class HELIODRONE_EXPORT HeliodroneError : public std::runtime_error {
  public:
   explicit HeliodroneError(Error error);
   const Error& error() const { return error_; }

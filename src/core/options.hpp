@@ -11,13 +11,15 @@
 #include <string_view>
 #include <vector>
 
+#include <heliodrone/export.hpp>
+
 #include "range.hpp"
 
 namespace heliodrone {
 
 enum class OptionType { kInteger, kReal, kChoice };
 
-struct OptionRecord {
+struct HELIODRONE_EXPORT OptionRecord {
   std::string_view id;     // "design.nlp": the job it belongs to and its name
   std::string_view flag;   // "--nlp" on that job's command ("" when the command line has none)
   OptionType type = OptionType::kReal;
@@ -34,21 +36,21 @@ struct OptionRecord {
   std::string help(const std::string& more = "") const;
 };
 
-std::span<const OptionRecord> option_records();
+HELIODRONE_EXPORT std::span<const OptionRecord> option_records();
 // The record of `id`; an unknown id is a bug (std::logic_error).
-const OptionRecord& option_record(std::string_view id);
+HELIODRONE_EXPORT const OptionRecord& option_record(std::string_view id);
 
 // "" when the value is allowed, else "NAME = VALUE: must be ..." (the message every taker gives).
-std::string check_option(std::string_view id, double value);
-std::string check_option(std::string_view id, std::string_view value);
+HELIODRONE_EXPORT std::string check_option(std::string_view id, double value);
+HELIODRONE_EXPORT std::string check_option(std::string_view id, std::string_view value);
 
 // The reference of every option, by job (the end of docs/reference.md, which a test holds equal).
-std::string options_reference_markdown();
+HELIODRONE_EXPORT std::string options_reference_markdown();
 
 // Names of an enumeration's values, in one table per enumeration (Ceres' StringTo.../...ToString):
 // to_string and from_string both read it.
 template <class E>
-struct EnumName {
+struct HELIODRONE_EXPORT EnumName {
   E value;
   std::string_view name;
 };

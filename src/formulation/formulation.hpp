@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include <heliodrone/export.hpp>
+
 #include "../core/expected.hpp"
 #include "../core/toml_reader.hpp"
 #include "coupled_section.hpp"
@@ -25,12 +27,12 @@ namespace heliodrone {
 
 // A value set from outside the file, by key path: the value is TOML text ("800", "[4, 6]",
 // "\"rule\"", "true"). Applied before reading, so it is checked like the file's own values.
-struct Override {
+struct HELIODRONE_EXPORT Override {
   std::string path;
   std::string value;
 };
 
-struct Formulation {
+struct HELIODRONE_EXPORT Formulation {
   std::string file;         // path it was read from
   std::string name;         // [formulation] name
   std::string description;  // [formulation] description
@@ -64,11 +66,11 @@ struct Formulation {
 };
 
 // Reads and validates a formulation file (with overrides applied before reading).
-Expected<Formulation> load_formulation(const std::string& path, const std::vector<Override>& overrides = {});
+HELIODRONE_EXPORT Expected<Formulation> load_formulation(const std::string& path, const std::vector<Override>& overrides = {});
 // Same, from text (`file` names it in messages; relative paths resolve against its folder).
-Expected<Formulation> parse_formulation(const std::string& text, const std::string& file,
+HELIODRONE_EXPORT Expected<Formulation> parse_formulation(const std::string& text, const std::string& file,
                                         const std::vector<Override>& overrides = {});
 // "path=value" (as given to --set) to an Override; an error naming the text when malformed.
-Expected<Override> parse_override(const std::string& text);
+HELIODRONE_EXPORT Expected<Override> parse_override(const std::string& text);
 
 }  // namespace heliodrone

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
 #include "../design/joint.hpp"
@@ -22,7 +24,7 @@
 
 namespace heliodrone::jobs {
 
-struct CoupledJobOptions {
+struct HELIODRONE_EXPORT CoupledJobOptions {
   std::string nlp = "none";                      // node NLP of the drone's branch-and-bound (none: exact bracketing)
   bool joint = true;                             // false: the loop only
   std::optional<JointObjective> joint_objective; // replaces [coupled] joint_objective
@@ -32,9 +34,9 @@ struct CoupledJobOptions {
 };
 
 enum class CoupledStatus { kDesign, kInfeasible, kFailed };
-const char* to_string(CoupledStatus s);
+HELIODRONE_EXPORT const char* to_string(CoupledStatus s);
 
-struct CoupledJobResult {
+struct HELIODRONE_EXPORT CoupledJobResult {
   CoupledStatus status = CoupledStatus::kFailed;
   std::string message;                    // when not a design: what could not be met, or why it failed
   std::shared_ptr<const Field> field;     // the report points into it
@@ -53,15 +55,15 @@ struct CoupledJobResult {
 
 // The drone sizer the coupled job uses for a formulation (the catalogue's branch-and-bound, or the
 // thesis's fixed-mass sweep), for other jobs over the coupled model (the Pareto front).
-std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation, const CoupledSpec& spec,
+HELIODRONE_EXPORT std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation, const CoupledSpec& spec,
                                                const Catalog* catalog, const CoupledJobOptions& options);
 
 // `catalog` is needed when [coupled] sizing = "design" (or the sweep names catalogue parts);
 // it may be null otherwise. Bad input is an Error (kInvalidInput); never throws.
-Expected<CoupledJobResult> run_coupled(const Formulation& formulation, const Catalog* catalog, const CoupledJobOptions& options);
+HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const Formulation& formulation, const Catalog* catalog, const CoupledJobOptions& options);
 
 // Loads the formulation (with overrides) and the catalogue it needs, then runs.
-Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,
+HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,
                                        const CoupledJobOptions& options, const std::string& catalog_dir = "");
 
 }  // namespace heliodrone::jobs

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <heliodrone/config.hpp>
 
 #include "catalog/catalog_io.hpp"
 #include "core/options.hpp"

@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../bnb/explain.hpp"
 #include "../bnb/problem.hpp"
 #include "../bnb/solver.hpp"
@@ -32,7 +34,7 @@
 
 namespace heliodrone::jobs {
 
-struct DesignJobOptions {
+struct HELIODRONE_EXPORT DesignJobOptions {
   std::string solver = "bnb";   // "bnb", "enumerate", "bonmin" (when built with Bonmin)
   std::string nlp = "ipopt";    // node NLP: "ipopt", "nlopt", "none"
   long max_nodes = 10'000'000;
@@ -51,7 +53,7 @@ struct DesignJobOptions {
   std::string validate() const;
 };
 
-struct DesignJobResult {
+struct HELIODRONE_EXPORT DesignJobResult {
   // Whether the call ran, apart from what it found (HiGHS's two statuses): a bad option
   // (kInvalidInput) or a solver this build leaves out (kUnavailable) is a call error; optimal,
   // infeasible and limit are the summary's.
@@ -77,9 +79,9 @@ struct DesignJobResult {
 };
 
 // JSON of one design as `design` prints it (ids, capacity, performance, constraints).
-nlohmann::ordered_json design_json(const bnb::DesignRecord& d);
+HELIODRONE_EXPORT nlohmann::ordered_json design_json(const bnb::DesignRecord& d);
 
-class DesignJob {
+class HELIODRONE_EXPORT DesignJob {
  public:
   // Builds the problem from the formulation's [design] and the catalogue (once).
   static Expected<DesignJob> create(const Formulation& formulation, const Catalog& catalog);
@@ -101,10 +103,10 @@ class DesignJob {
 };
 
 // Loads the formulation (with overrides) and its catalogue (or `catalog_dir`), then runs.
-Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
+HELIODRONE_EXPORT Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const DesignJobOptions& options, const std::string& catalog_dir = "");
 
 // `s` quoted for a POSIX shell (single quotes), for the commands the jobs print to re-run a result.
-std::string shell_quoted(const std::string& s);
+HELIODRONE_EXPORT std::string shell_quoted(const std::string& s);
 
 }  // namespace heliodrone::jobs

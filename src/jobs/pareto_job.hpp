@@ -18,6 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "design_job.hpp"
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
@@ -27,7 +29,7 @@
 
 namespace heliodrone::jobs {
 
-struct ParetoJobOptions {
+struct HELIODRONE_EXPORT ParetoJobOptions {
   std::string objectives;            // "mass,flight-time[,cost]"
   pareto::FrontOptions front;        // points, tolerances, ranges, reference, NLP
   std::optional<int> max_drones;     // coupled: replaces [coupled] max_drones
@@ -35,7 +37,7 @@ struct ParetoJobOptions {
   std::function<void(const std::string&)> progress_text;
 };
 
-struct ParetoJobResult {
+struct HELIODRONE_EXPORT ParetoJobResult {
   Status call;  // whether the call ran (DesignJobResult::call)
   std::string name, file;                  // formulation
   std::string catalog_dir, catalog_source;
@@ -60,9 +62,9 @@ struct ParetoJobResult {
 
 // `catalog` may be null for a coupled formulation sized by the thesis's sweep. Never throws: a
 // refused input or a failure is the result's `call`.
-ParetoJobResult run_pareto(const Formulation& formulation, const Catalog* catalog, const ParetoJobOptions& options);
+HELIODRONE_EXPORT ParetoJobResult run_pareto(const Formulation& formulation, const Catalog* catalog, const ParetoJobOptions& options);
 // Loads the formulation (with overrides) and the catalogue it needs (or `catalog_dir`), then runs.
-Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,
+HELIODRONE_EXPORT Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const ParetoJobOptions& options, const std::string& catalog_dir = "");
 
 }  // namespace heliodrone::jobs

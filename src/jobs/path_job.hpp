@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../field/field.hpp"
 #include "../field/field_io.hpp"
 #include "../fieldsim/path_model.hpp"
@@ -19,7 +21,7 @@
 
 namespace heliodrone::jobs {
 
-struct PathJobOptions {
+struct HELIODRONE_EXPORT PathJobOptions {
   std::optional<int> devices;           // replaces [path] devices (1..64)
   std::optional<Scenario> scenario;
   std::optional<double> water_l;        // replaces [path] water_per_device_l (> 0)
@@ -33,7 +35,7 @@ struct PathJobOptions {
   bool record_timeline = false;         // for the drawing and the timeline file
 };
 
-struct PathJobResult {
+struct HELIODRONE_EXPORT PathJobResult {
   std::string name;
   std::shared_ptr<const Field> field;
   PathParams params;
@@ -46,6 +48,6 @@ struct PathJobResult {
 
 // Bad input (no field, an option out of range) is an Error (kInvalidInput) naming the option; an
 // infeasible path (a mirror needing more water than a device holds) kInfeasible; never throws.
-Expected<PathJobResult> run_path_job(const Formulation& formulation, const PathJobOptions& options);
+HELIODRONE_EXPORT Expected<PathJobResult> run_path_job(const Formulation& formulation, const PathJobOptions& options);
 
 }  // namespace heliodrone::jobs

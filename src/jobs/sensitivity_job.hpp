@@ -23,6 +23,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
 #include "../formulation/formulation.hpp"
@@ -34,7 +36,7 @@ class OutputFiles;
 
 namespace heliodrone::jobs {
 
-struct SensitivityJobOptions {
+struct HELIODRONE_EXPORT SensitivityJobOptions {
   std::vector<std::string> parameters;  // key paths; empty: sensitivity::default_parameters
   std::string nlp = "ipopt";            // multipliers: "ipopt" or "nlopt" (least squares)
   bool curves = false;                  // the objective across each range (needed by write_outputs' plots)
@@ -42,14 +44,14 @@ struct SensitivityJobOptions {
 };
 
 // The coupled loop's outcome the final drone was sized for.
-struct CoupledContext {
+struct HELIODRONE_EXPORT CoupledContext {
   int devices = 0, cycles = 0, iterations = 0;
   double water_l = 0;
   double design_flight_time_min = 0;
   DesignObjective design_objective = DesignObjective::kMinMass;
 };
 
-struct SensitivityJobResult {
+struct HELIODRONE_EXPORT SensitivityJobResult {
   std::string file;
   std::string catalog_dir, catalog_source;
   std::optional<CoupledContext> coupled;
@@ -68,7 +70,7 @@ struct SensitivityJobResult {
 
 // Errors: kInvalidInput (no [design]; a coupled job sized by the sweep; an unknown parameter:
 // the message lists the valid ones), kInfeasible (no design), kSolverFailure.
-Expected<SensitivityJobResult> run_sensitivity(const Formulation& formulation, const Catalog& catalog,
+HELIODRONE_EXPORT Expected<SensitivityJobResult> run_sensitivity(const Formulation& formulation, const Catalog& catalog,
                                                const SensitivityJobOptions& options);
 
 }  // namespace heliodrone::jobs

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <heliodrone/export.hpp>
+
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
 #include "../formulation/formulation.hpp"
@@ -15,12 +17,12 @@
 
 namespace heliodrone::jobs {
 
-struct SweepJobOptions {
+struct HELIODRONE_EXPORT SweepJobOptions {
   std::vector<double> targets_min;  // replaces [sweep] targets_min when not empty (each > 0)
   bool curve = false;               // every capacity for every propeller
 };
 
-struct SweepJobResult {
+struct HELIODRONE_EXPORT SweepJobResult {
   std::string name;
   SweepProblem problem;  // what was flown (rotors, battery, cases)
   SweepResult result;    // rows and notes
@@ -35,6 +37,6 @@ struct SweepJobResult {
 
 // `catalog` may be null when the formulation names no catalogue parts. Bad input (no [sweep], a
 // bad target) is an Error (kInvalidInput) with its position; never throws.
-Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options);
+HELIODRONE_EXPORT Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options);
 
 }  // namespace heliodrone::jobs

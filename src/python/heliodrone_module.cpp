@@ -18,6 +18,7 @@
 #include <pybind11/stl.h>
 
 #include <fmt/format.h>
+#include <heliodrone/config.hpp>
 
 #include "batch/batch.hpp"
 #include "batch/provenance.hpp"
@@ -215,5 +216,5 @@ PYBIND11_MODULE(heliodrone, m) {
         "sorted by case id, the keys of cases.jsonl): pandas.json_normalize(records) is the table of cases.csv.\n"
         "out: also write the output folder (ledger, cases.jsonl, cases.csv); resume continues it.\n"
         "Raises heliodrone.Error (file:line:column) for a bad study.");
-  m.attr("version") = heliodrone::batch::heliodrone_version();
+  m.attr("version") = heliodrone::kVersion;
 }

@@ -2,8 +2,7 @@
 // then the same built problem re-solved with another water mass.
 #include <iostream>
 
-#include <heliodrone/catalog/catalog_io.hpp>
-#include <heliodrone/jobs/design_job.hpp>
+#include <heliodrone/heliodrone.hpp>
 
 int main(int argc, char** argv) {
   if (argc < 2) return 2;

@@ -21,6 +21,28 @@ if grep -rq "$source/src" "$work/build/CMakeFiles/consumer.dir/flags.make"; then
   echo "the consumer build reaches into the source tree" >&2
   exit 1
 fi
+# Only the public headers are installed: the umbrella, what it reaches, the generated two; no
+# internal (the node NLPs' detail, the leaf NLPs, the CLI's) and no source file.
+inc=$work/prefix/include/heliodrone
+for f in heliodrone.hpp config.hpp export.hpp jobs/design_job.hpp core/options.hpp; do
+  [ -f "$inc/$f" ] || { echo "public header $f is not installed" >&2; exit 1; }
+done
+for f in nlp/nlp_detail.hpp bnb/leaf_nlp.hpp sensitivity/leaf_nlp.hpp cli/command.hpp core/csv.hpp; do
+  [ ! -e "$inc/$f" ] || { echo "internal header $f is installed" >&2; exit 1; }
+done
+if find "$inc" -type f ! -name '*.hpp' | grep -q .; then
+  echo "the installed include folder holds files that are not headers" >&2
+  exit 1
+fi
+# The shared library exports the public entry points and hides the internals.
+lib=$(find "$work/prefix" -name libheliodrone.so | head -n 1)
+exported=$(nm -D --defined-only -C "$lib")
+for s in 'heliodrone::load_formulation' 'heliodrone::jobs::DesignJob::create' 'heliodrone::check_option'; do
+  grep -q "$s" <<< "$exported" || { echo "$lib does not export $s" >&2; exit 1; }
+done
+for s in 'heliodrone::nlp::' 'heliodrone::bnb::Problem::build' 'heliodrone::read_design_section'; do
+  ! grep -q "$s" <<< "$exported" || { echo "$lib exports the internal $s" >&2; exit 1; }
+done
 # The snippet names formulations/ relative to the repository root; its last line is the label.
 (cd "$source" && "$work/build/library_snippet" > "$work/snippet/out.txt")
 if ! tail -n 1 "$work/snippet/out.txt" | grep -q "tmotor-"; then

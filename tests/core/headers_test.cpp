@@ -1,6 +1,7 @@
 // Installed headers include each other relatively (include/heliodrone/<concept>/x.hpp must not
 // need src/ on the include path): no header under src/ includes "<concept>/..." by the short form
-// the sources use. scripts/relative-includes.py rewrites offenders.
+// the sources use. scripts/relative-includes.py rewrites offenders. The umbrella, src/heliodrone.hpp,
+// sits where the concept folders do, so its "<concept>/x.hpp" is already relative.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -23,6 +24,7 @@ TEST(Headers, IncludeEachOtherRelatively) {
   for (const auto& e : fs::recursive_directory_iterator(src)) {
     if (e.path().extension() != ".hpp") continue;
     ++headers;
+    if (e.path().parent_path() == src) continue;
     std::ifstream in(e.path());
     std::string line;
     int n = 0;
