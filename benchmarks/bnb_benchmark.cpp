@@ -34,8 +34,8 @@ struct Row {
 
 void print_header() {
   fmt::print("{:<34} {:>9} | {:>9} {:>9} | {:>9} {:>6} {:>7} {:>9} | {:>9} {:>7} {:>9} | {:>8} {:>8} | agree\n",
-             "instance", "combos", "enum s", "enum NLP", "bnb-ip s", "nodes", "NLPs", "NLP/enum", "bnb-nl s",
-             "NLPs", "NLP/enum", "speedup", "NLP %");
+             "instance", "combos", "enum s", "enum NLP", "bnb-ip s", "nodes", "NLPs", "NLP/enum", "bnb-nl s", "NLPs",
+             "NLP/enum", "speedup", "NLP %");
 }
 
 void print_row(const Row& r) {
@@ -46,11 +46,13 @@ void print_row(const Row& r) {
   const bool agree = e.status == a.status && e.status == b.status &&
                      (!e.best || (std::abs(a.objective - e.objective) <= 1e-6 * std::max(1.0, std::abs(e.objective)) &&
                                   std::abs(b.objective - e.objective) <= 1e-6 * std::max(1.0, std::abs(e.objective))));
-  fmt::print("{:<34} {:>9.0f} | {:>9.4f} {:>9} | {:>9.4f} {:>6} {:>7} {:>9.4f} | {:>9.4f} {:>7} {:>9.4f} | {:>8.1f} {:>7.3f}% | {}\n",
-             r.name, r.combinations, e.seconds_total, e.nlp_solves(), a.seconds_total, a.nodes, a.nlp_solves(),
-             a.nlp_solves() / std::max(1.0, e_nlp), b.seconds_total, b.nlp_solves(), b.nlp_solves() / std::max(1.0, e_nlp),
-             e.seconds_total / std::max(1e-9, a.seconds_total), 100.0 * a.nlp_solves() / std::max(1.0, e_nlp),
-             agree ? "yes" : "NO");
+  fmt::print(
+      "{:<34} {:>9.0f} | {:>9.4f} {:>9} | {:>9.4f} {:>6} {:>7} {:>9.4f} | {:>9.4f} {:>7} {:>9.4f} | {:>8.1f} {:>7.3f}% "
+      "| {}\n",
+      r.name, r.combinations, e.seconds_total, e.nlp_solves(), a.seconds_total, a.nodes, a.nlp_solves(),
+      a.nlp_solves() / std::max(1.0, e_nlp), b.seconds_total, b.nlp_solves(), b.nlp_solves() / std::max(1.0, e_nlp),
+      e.seconds_total / std::max(1e-9, a.seconds_total), 100.0 * a.nlp_solves() / std::max(1.0, e_nlp),
+      agree ? "yes" : "NO");
   std::fflush(stdout);
 }
 

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   const std::string root = HELIODRONE_SOURCE_DIR;
   const auto T = DesignObjective::kMaxFlightTime;
   const auto M = DesignObjective::kMinMass;
-  std::vector<std::pair<std::string, std::optional<bnb::Problem>>> cases;
+  std::vector<std::pair<std::string, std::optional<bnb::Problem> > > cases;
   cases.emplace_back("thesis-reference", from_formulation(root + "/formulations/thesis-reference.toml"));
   cases.emplace_back("thesis-40min", from_formulation(root + "/formulations/thesis-40min.toml"));
   cases.emplace_back("synth 1e3 max-flight-time", synthetic(10, {6, 12}, 6, {4, 6, 8}, {1}, T));
@@ -146,7 +146,8 @@ int main(int argc, char** argv) {
                   &r == &rows.back() ? "-" : std::to_string(s.nlp_solves()).c_str(), r.seconds / b.seconds);
       std::fflush(stdout);
     }
-    if (b.summary.message.find("abort") != std::string::npos) std::printf("|  |  | (bonmin: %s) |  |  |  |  |  |  |\n", b.summary.message.c_str());
+    if (b.summary.message.find("abort") != std::string::npos)
+      std::printf("|  |  | (bonmin: %s) |  |  |  |  |  |  |\n", b.summary.message.c_str());
   }
   return 0;
 #endif

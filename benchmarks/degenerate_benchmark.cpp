@@ -24,13 +24,20 @@ enum Shape { kSquare, kLineNorth, kLineThroughTower, kOne, kPodsInALine, kFarClu
 
 const char* name(Shape s) {
   switch (s) {
-    case kSquare: return "square (baseline)";
-    case kLineNorth: return "line due north";
-    case kLineThroughTower: return "line through the tower";
-    case kOne: return "one heliostat";
-    case kPodsInALine: return "heliopod, 1 per pod, 1 pod per row";
-    case kFarClusters: return "4 clusters 22 km apart";
-    case kRing: return "ring round the tower";
+    case kSquare:
+      return "square (baseline)";
+    case kLineNorth:
+      return "line due north";
+    case kLineThroughTower:
+      return "line through the tower";
+    case kOne:
+      return "one heliostat";
+    case kPodsInALine:
+      return "heliopod, 1 per pod, 1 pod per row";
+    case kFarClusters:
+      return "4 clusters 22 km apart";
+    case kRing:
+      return "ring round the tower";
   }
   return "?";
 }
@@ -141,7 +148,8 @@ void BM_BestPath(benchmark::State& state) {
   // A line of 10^4 pods is 70 km long: days of flight, more than 1440 cycles a day of 40 min
   // (infeasible). The longest budget keeps the cycle count a plan; the work is the same.
   params.energy = heliodrone::EnergyModel::from_flight_time(10000);
-  run(state, field, square, [&](const Field& f) { benchmark::DoNotOptimize(heliodrone::simulate_best_path(f, params).total_s); });
+  run(state, field, square,
+      [&](const Field& f) { benchmark::DoNotOptimize(heliodrone::simulate_best_path(f, params).total_s); });
 }
 
 void shapes(benchmark::internal::Benchmark* b) {

@@ -204,7 +204,8 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
     return;
   }
   pareto::Vec ref;
-  for (std::size_t j = 0; j < objs.size(); ++j) ref.push_back(pareto::to_min_form(objs[j], front.hypervolume.reference[j]));
+  for (std::size_t j = 0; j < objs.size(); ++j)
+    ref.push_back(pareto::to_min_form(objs[j], front.hypervolume.reference[j]));
   Shared s;
   s.pb = &pb;
   s.scratch = pb.setup();
@@ -244,9 +245,10 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
   fmt::print("  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   ({} B&B solves, {} combinations on the front)\n",
              "ours (epsilon-constraint)", budget, ours_s, front.points.size(), front.hypervolume.points, 1.0,
              front.stats.solves, front.combinations);
-  fmt::print("  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   (--hv-tolerance 1e-5: the same front sampled finer)\n",
-             "ours, finer", tight.stats.evaluations(), tight_s, tight.points.size(), tight_hv,
-             tight_hv / front.hypervolume.points);
+  fmt::print(
+      "  {:<28} {:>12} {:>10.4f} {:>8} {:>10.5g} {:>9.4f}   (--hv-tolerance 1e-5: the same front sampled finer)\n",
+      "ours, finer", tight.stats.evaluations(), tight_s, tight.points.size(), tight_hv,
+      tight_hv / front.hypervolume.points);
   auto row = [&](const std::string& label, std::vector<PeerRun> runs, const std::vector<double>& paired = {}) {
     PeerRun mean;
     double worst = 0, best = 0;
@@ -260,17 +262,20 @@ void run_instance(const std::string& name, bnb::Problem& pb, int seeds, long max
       best = i == 0 ? r.hv : std::max(best, r.hv);
     }
     const double n = static_cast<double>(runs.size());
-    fmt::print("  {:<28} {:>12.0f} {:>10.4f} {:>8.1f} {:>10.5g} {:>9.4f}   (over {} seeds: {:.4f} to {:.4f}; {:.4f} of ours, finer; "
-               "time x{:.0f} ours)\n",
-               label, mean.evaluations / n, mean.seconds / n, mean.points / n, mean.hv / n,
-               mean.hv / n / front.hypervolume.points, runs.size(), worst / front.hypervolume.points,
-               best / front.hypervolume.points, mean.hv / n / tight_hv, mean.seconds / n / ours_s);
+    fmt::print(
+        "  {:<28} {:>12.0f} {:>10.4f} {:>8.1f} {:>10.5g} {:>9.4f}   (over {} seeds: {:.4f} to {:.4f}; {:.4f} of ours, "
+        "finer; "
+        "time x{:.0f} ours)\n",
+        label, mean.evaluations / n, mean.seconds / n, mean.points / n, mean.hv / n,
+        mean.hv / n / front.hypervolume.points, runs.size(), worst / front.hypervolume.points,
+        best / front.hypervolume.points, mean.hv / n / tight_hv, mean.seconds / n / ours_s);
     if (!paired.empty()) {
       auto r = paired;
       std::sort(r.begin(), r.end());
-      fmt::print("  {:<28} paired with a run of ours just before each seed: NSGA-II's time / ours {:.1f}x (median; "
-                 "{:.1f}x to {:.1f}x)\n",
-                 "", r[r.size() / 2], r.front(), r.back());
+      fmt::print(
+          "  {:<28} paired with a run of ours just before each seed: NSGA-II's time / ours {:.1f}x (median; "
+          "{:.1f}x to {:.1f}x)\n",
+          "", r[r.size() / 2], r.front(), r.back());
     }
     std::fflush(stdout);
   };
@@ -330,10 +335,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--profile") == 0 && i + 1 < argc) g_profile = std::max(1, std::atoi(argv[++i]));
   }
   {
-    auto form = load_formulation(source + "/formulations/thesis-40min.toml",
-                                 {{"design.rotors", "[4, 6, 8]"},
-                                  {"design.batteries.capacity_step_mAh", "0"},
-                                  {"design.required_flight_time_min", "10"}});
+    auto form =
+        load_formulation(source + "/formulations/thesis-40min.toml", {{"design.rotors", "[4, 6, 8]"},
+                                                                      {"design.batteries.capacity_step_mAh", "0"},
+                                                                      {"design.required_flight_time_min", "10"}});
     if (!form) {
       fmt::print(stderr, "{}\n", form.error().to_string());
       return 1;

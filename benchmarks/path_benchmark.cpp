@@ -32,8 +32,13 @@ void BM_BestPath(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events);
   state.counters["heliostats"] = static_cast<double>(field.heliostats.size());
 }
-BENCHMARK(BM_BestPath)->Args({10000, 1})->Args({10000, 0})->Args({100000, 1})->Args({100000, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BestPath)
+    ->Args({10000, 1})
+    ->Args({10000, 0})
+    ->Args({100000, 1})
+    ->Args({100000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_OneOrder(benchmark::State& state) {
   const auto field = make_field(static_cast<int>(state.range(0)));
@@ -47,7 +52,8 @@ BENCHMARK(BM_OneOrder)
     ->Args({100000, static_cast<int>(heliodrone::VisitOrder::kRowByRow)})
     ->Args({100000, static_cast<int>(heliodrone::VisitOrder::kZigZag)})
     ->Args({100000, static_cast<int>(heliodrone::VisitOrder::kOptimised)})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_ImportedLikeField(benchmark::State& state) {
   // No pods: every heliostat is its own node for the optimised order (the real-plant case).

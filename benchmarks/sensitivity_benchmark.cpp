@@ -130,10 +130,11 @@ int main(int argc, char** argv) {
       grid += window / std::max(1e-300, p.range.tolerance);
       spent += p.range.solves;
     }
-    fmt::print("  ranging: {} parameters, {} re-solves ({:.1f} per end); a grid at the same tolerance: {:.2g} "
-               "re-solves ({:.1g}x)\n",
-               rep.parameters.size(), spent, spent / (2.0 * std::max<std::size_t>(1, rep.parameters.size())), grid,
-               grid / std::max(1, spent));
+    fmt::print(
+        "  ranging: {} parameters, {} re-solves ({:.1f} per end); a grid at the same tolerance: {:.2g} "
+        "re-solves ({:.1g}x)\n",
+        rep.parameters.size(), spent, spent / (2.0 * std::max<std::size_t>(1, rep.parameters.size())), grid,
+        grid / std::max(1, spent));
     fmt::print("  report total: {} re-solves\n", rep.resolves);
   }
   std::filesystem::remove_all(out_dir);

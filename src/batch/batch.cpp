@@ -40,8 +40,8 @@ class LocalWorker final : public Workers {
 };
 
 // A record the manager writes itself: the worker died or was stopped.
-std::string manager_record(const CaseRunner& runner, std::size_t id, const std::string& status, const std::string& message,
-                           double seconds) {
+std::string manager_record(const CaseRunner& runner, std::size_t id, const std::string& status,
+                           const std::string& message, double seconds) {
   json r;
   r["case"] = id;
   r["inputs"] = runner.study().inputs(id);
@@ -60,7 +60,9 @@ std::string status_of(const std::string& text) {
   }
 }
 
-std::string plural(std::size_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
+std::string plural(std::size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
 
 }  // namespace
 
@@ -107,9 +109,10 @@ std::string BatchSummary::to_text() const {
   if (shard_cases != cases) o += fmt::format(" (this shard; the study has {})", cases);
   o += "\n";
   if (limited() > 0) {
-    o += fmt::format("  PARTIAL    {} stopped by their solve's limit (status limit) before an optimum was proved: "
-                     "their records hold the best design found, if any (exit status 4)\n",
-                     plural(limited(), "case was", "cases were"));
+    o += fmt::format(
+        "  PARTIAL    {} stopped by their solve's limit (status limit) before an optimum was proved: "
+        "their records hold the best design found, if any (exit status 4)\n",
+        plural(limited(), "case was", "cases were"));
   }
   std::string counts;
   for (const auto& [k, v] : by_status) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", v, k);
@@ -130,14 +133,16 @@ std::string BatchSummary::to_text() const {
 }
 
 Expected<BatchResult> run_batch(const Study& study, const BatchOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}};
+  if (auto why = options.validate(); !why.empty())
+    return Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}};
   auto runner = CaseRunner::create(study, options.time_limit_per_case_s);
   if (!runner) return runner.error();
   return run_batch(**runner, options, nullptr);
 }
 
 Expected<BatchResult> run_batch(CaseRunner& runner, const BatchOptions& options, Workers* given) {
-  if (auto why = options.validate(); !why.empty()) return Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}};
+  if (auto why = options.validate(); !why.empty())
+    return Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}};
   const Study& study = runner.study();
   const auto t0 = Clock::now();
   BatchSummary sum;
@@ -238,11 +243,12 @@ Expected<BatchResult> run_batch(CaseRunner& runner, const BatchOptions& options,
       const std::size_t id = *held[w];
       held[w].reset();
       --busy;
-      accept(id, manager_record(runner, id, "limit",
-                                fmt::format("no answer within {:g} s (twice the time limit per case, at least 5 s more): "
-                                            "the worker process was stopped",
-                                            hard_limit),
-                                since(started[w])));
+      accept(id,
+             manager_record(runner, id, "limit",
+                            fmt::format("no answer within {:g} s (twice the time limit per case, at least 5 s more): "
+                                        "the worker process was stopped",
+                                        hard_limit),
+                            since(started[w])));
     }
     report(false);
   }
@@ -259,7 +265,8 @@ Expected<BatchResult> run_batch(CaseRunner& runner, const BatchOptions& options,
   for (auto& [id, text] : done) sorted.push_back(text);
   if (ledger && !sum.stopped) {
     if (auto s = ledger->finish(sorted, sum.to_json()); !s) return s.error();
-    for (const char* f : {"cases.jsonl", "cases.csv", "batch.json"}) sum.files.push_back((fs::path(options.out_dir) / f).string());
+    for (const char* f : {"cases.jsonl", "cases.csv", "batch.json"})
+      sum.files.push_back((fs::path(options.out_dir) / f).string());
   }
   if (options.keep_records) {
     result.records.reserve(sorted.size());
@@ -277,7 +284,8 @@ Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const
     if (!m) return m.error();
     const std::string file = (fs::path(d) / "batch.json").string();
     if (!m->complete) {
-      return Error{ErrorCode::kInvalidInput, "this shard is not complete: finish it first (heliodrone batch ... --resume)",
+      return Error{ErrorCode::kInvalidInput,
+                   "this shard is not complete: finish it first (heliodrone batch ... --resume)",
                    SourcePos{file, 0, 0, ""}};
     }
     if (!ms.empty() && (m->provenance != ms.front().provenance || m->cases != ms.front().cases)) {
@@ -293,8 +301,8 @@ Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const
     }
     for (std::size_t i = 0; i < ms.size(); ++i) {
       if (ms[i].shard_index == m->shard_index) {
-        return Error{ErrorCode::kInvalidInput, fmt::format("shard {}/{} is given twice ({} and {})", m->shard_index,
-                                                           m->shard_count, dirs[i], d),
+        return Error{ErrorCode::kInvalidInput,
+                     fmt::format("shard {}/{} is given twice ({} and {})", m->shard_index, m->shard_count, dirs[i], d),
                      SourcePos{file, 0, 0, ""}};
       }
     }
@@ -326,7 +334,8 @@ Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const
         return Error{ErrorCode::kInvalidInput, "not a record", SourcePos{file, line_no, 0, ""}};
       }
       if (!all.emplace(id, line).second) {
-        return Error{ErrorCode::kInvalidInput, fmt::format("case {} is in two shards", id), SourcePos{file, line_no, 0, ""}};
+        return Error{ErrorCode::kInvalidInput, fmt::format("case {} is in two shards", id),
+                     SourcePos{file, line_no, 0, ""}};
       }
     }
   }
@@ -362,7 +371,8 @@ Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const
                  SourcePos{out_dir, 0, 0, ""}};
   }
   if (auto s = write_outputs(out_dir, sorted, out); !s) return s.error();
-  for (const char* f : {"cases.jsonl", "cases.csv", "batch.json"}) sum.files.push_back((fs::path(out_dir) / f).string());
+  for (const char* f : {"cases.jsonl", "cases.csv", "batch.json"})
+    sum.files.push_back((fs::path(out_dir) / f).string());
   return sum;
 }
 

@@ -37,12 +37,12 @@ struct HELIODRONE_EXPORT BatchProgress {
 };
 
 struct HELIODRONE_EXPORT BatchOptions {
-  int jobs = 1;                 // worker processes (1: this process solves)
-  std::string out_dir;          // "": no files, the records are only returned
-  bool resume = false;          // continue the batch in out_dir
-  int shard_index = 0, shard_count = 1;  // this run takes the cases with id % count == index
+  int jobs = 1;                                 // worker processes (1: this process solves)
+  std::string out_dir;                          // "": no files, the records are only returned
+  bool resume = false;                          // continue the batch in out_dir
+  int shard_index = 0, shard_count = 1;         // this run takes the cases with id % count == index
   std::optional<double> time_limit_per_case_s;  // replaces the study's
-  bool keep_records = true;     // return the records (a large batch to files may not want them)
+  bool keep_records = true;                     // return the records (a large batch to files may not want them)
   // Polled between cases: true stops handing out cases; the running ones finish and are kept.
   std::function<bool()> stop_requested;
   std::function<void(const BatchProgress&)> progress;  // about every 0.2 s and at the end
@@ -52,15 +52,15 @@ struct HELIODRONE_EXPORT BatchOptions {
 
 struct HELIODRONE_EXPORT BatchSummary {
   std::string study;
-  std::size_t cases = 0;       // of the study
-  std::size_t shard_cases = 0; // of this shard
-  std::size_t previous = 0;    // already in the ledger (resume)
-  std::size_t run = 0;         // solved now
+  std::size_t cases = 0;                         // of the study
+  std::size_t shard_cases = 0;                   // of this shard
+  std::size_t previous = 0;                      // already in the ledger (resume)
+  std::size_t run = 0;                           // solved now
   std::map<std::string, std::size_t> by_status;  // optimal, infeasible, limit, error, failed, ...
   double seconds = 0;
   int workers = 1;
-  bool stopped = false;        // by stop_requested: the ledger is resumable
-  int merged_shards = 0;       // batch merge: the shards joined (their cases are `previous`)
+  bool stopped = false;            // by stop_requested: the ledger is resumable
+  int merged_shards = 0;           // batch merge: the shards joined (their cases are `previous`)
   std::vector<std::string> files;  // written (complete batches)
 
   std::size_t done() const { return previous + run; }
@@ -104,7 +104,8 @@ HELIODRONE_EXPORT Expected<BatchResult> run_batch(CaseRunner& runner, const Batc
 
 // Joins the output folders of the shards of one study (each complete; together every case
 // exactly once) into `out_dir`.
-HELIODRONE_EXPORT Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs, const std::string& out_dir);
+HELIODRONE_EXPORT Expected<BatchSummary> merge_batches(const std::vector<std::string>& dirs,
+                                                       const std::string& out_dir);
 
 // The fork pool (batch_pool.cpp): `n` worker processes forked from this one, each with a copy
 // of `runner` (which this process then leaves unused).

@@ -1,7 +1,7 @@
 #include "batch/batch_mpi.hpp"
 
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <thread>

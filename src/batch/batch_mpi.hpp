@@ -21,7 +21,7 @@ bool mpi_launched();
 int mpi_rank_hint();
 
 struct MpiOutcome {
-  bool manager = false;              // rank 0: `result` holds the batch
+  bool manager = false;  // rank 0: `result` holds the batch
   Expected<BatchResult> result = Error{ErrorCode::kInternal, "not run", {}};
 };
 

@@ -161,14 +161,16 @@ class ForkPool final : public Workers {
   void spawn(int w) {
     int sv[2];
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
-      throw HeliodroneError(Error{ErrorCode::kIo, fmt::format("cannot make a worker's socket: {}", std::strerror(errno)), {}});
+      throw HeliodroneError(
+          Error{ErrorCode::kIo, fmt::format("cannot make a worker's socket: {}", std::strerror(errno)), {}});
     }
     const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) {
       ::close(sv[0]);
       ::close(sv[1]);
-      throw HeliodroneError(Error{ErrorCode::kIo, fmt::format("cannot start a worker process: {}", std::strerror(errno)), {}});
+      throw HeliodroneError(
+          Error{ErrorCode::kIo, fmt::format("cannot start a worker process: {}", std::strerror(errno)), {}});
     }
     if (pid == 0) {
       ::close(sv[0]);
@@ -195,7 +197,8 @@ class ForkPool final : public Workers {
     ::close(s.fd);
     s.fd = -1;
     reap(s);
-    const std::string why = fmt::format("the worker process {} while solving case {}", describe(last_status_), s.case_id);
+    const std::string why =
+        fmt::format("the worker process {} while solving case {}", describe(last_status_), s.case_id);
     s.busy = false;
     ready_.push_back({w, "", why});
     spawn(w);
@@ -215,8 +218,6 @@ class ForkPool final : public Workers {
 
 }  // namespace
 
-std::unique_ptr<Workers> fork_workers(CaseRunner& runner, int n) {
-  return std::make_unique<ForkPool>(runner, n);
-}
+std::unique_ptr<Workers> fork_workers(CaseRunner& runner, int n) { return std::make_unique<ForkPool>(runner, n); }
 
 }  // namespace heliodrone::batch

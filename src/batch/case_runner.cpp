@@ -307,7 +307,9 @@ json CaseRunner::run_design(std::size_t case_id) {
   rec["message"] = s.message;
   const auto& def = objective_def(r.objective);
   keep(rec, "objective",
-       {{"name", to_string(r.objective)}, {"unit", def.unit}, {"value", r.has_design() ? num(s.objective) : json(nullptr)}});
+       {{"name", to_string(r.objective)},
+        {"unit", def.unit},
+        {"value", r.has_design() ? num(s.objective) : json(nullptr)}});
   json design = nullptr, performance = nullptr, constraints = nullptr;
   json notes = s.notes;
   if (s.design) {

@@ -31,7 +31,8 @@ class CaseRunner {
   // Reads the formulation and catalogue, builds the problem and checks every value the study
   // gives against the formulation reader (an error names the study's position of the value).
   // `time_limit_per_case_s` replaces the study's when set.
-  static Expected<std::unique_ptr<CaseRunner>> create(const Study& study, std::optional<double> time_limit_per_case_s = {});
+  static Expected<std::unique_ptr<CaseRunner>> create(const Study& study,
+                                                      std::optional<double> time_limit_per_case_s = {});
 
   // The record of one case (one JSON object, provenance included). Never throws: a case that
   // cannot be set up or solved is a record with status "error" or "failed" and the message.

@@ -7,8 +7,8 @@
 #include <random>
 #include <stdexcept>
 
-#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
+#include <boost/math/distributions/normal.hpp>
 
 namespace heliodrone::batch {
 namespace {
@@ -49,7 +49,8 @@ std::vector<std::vector<int>> full_factorial(const std::vector<int>& counts, std
 
 std::vector<std::vector<double>> latin_hypercube(int n, int dims, std::uint64_t seed) {
   std::mt19937_64 g(seed);
-  std::vector<std::vector<double>> out(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(dims)));
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(n),
+                                       std::vector<double>(static_cast<std::size_t>(dims)));
   std::vector<int> perm(static_cast<std::size_t>(n));
   for (int d = 0; d < dims; ++d) {
     std::iota(perm.begin(), perm.end(), 0);
@@ -84,7 +85,8 @@ std::string Distribution::validate() const {
         const double mass = (std::isfinite(max) ? boost::math::cdf(nd, max) : 1.0) -
                             (std::isfinite(min) ? boost::math::cdf(nd, min) : 0.0);
         if (!(mass > 1e-12)) {
-          return fmt::format("normal: [min, max] = [{}, {}] holds no probability for mean {} and sd {}", min, max, mean, sd);
+          return fmt::format("normal: [min, max] = [{}, {}] holds no probability for mean {} and sd {}", min, max, mean,
+                             sd);
         }
       }
       return "";
@@ -94,8 +96,10 @@ std::string Distribution::validate() const {
 
 double Distribution::quantile(double u) const {
   switch (kind) {
-    case Kind::kUniform: return min + u * (max - min);
-    case Kind::kLogUniform: return std::exp(std::log(min) + u * (std::log(max) - std::log(min)));
+    case Kind::kUniform:
+      return min + u * (max - min);
+    case Kind::kLogUniform:
+      return std::exp(std::log(min) + u * (std::log(max) - std::log(min)));
     case Kind::kNormal: {
       const boost::math::normal_distribution<double> nd(mean, sd);
       const double lo = std::isfinite(min) ? boost::math::cdf(nd, min) : 0.0;

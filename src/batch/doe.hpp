@@ -21,8 +21,8 @@ std::vector<std::vector<double>> latin_hypercube(int n, int dims, std::uint64_t 
 // A continuous distribution of one parameter, sampled through its quantile function.
 struct Distribution {
   enum class Kind { kUniform, kLogUniform, kNormal } kind = Kind::kUniform;
-  double min = 0, max = 1;   // uniform, log-uniform; truncation of the normal when finite
-  double mean = 0, sd = 1;   // normal
+  double min = 0, max = 1;  // uniform, log-uniform; truncation of the normal when finite
+  double mean = 0, sd = 1;  // normal
   // "" when the numbers make a distribution, else what is wrong.
   std::string validate() const;
   // The value at probability u in [0, 1).

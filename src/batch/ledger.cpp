@@ -25,19 +25,22 @@ constexpr const char* kLedger = "cases.jsonl";
 constexpr const char* kCsv = "cases.csv";
 constexpr const char* kManifest = "batch.json";
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-Error io(const std::string& where, const std::string& message) { return Error{ErrorCode::kIo, message, SourcePos{where, 0, 0, ""}}; }
+Error io(const std::string& where, const std::string& message) {
+  return Error{ErrorCode::kIo, message, SourcePos{where, 0, 0, ""}};
+}
 Error bad(const std::string& where, int line, const std::string& message) {
   return Error{ErrorCode::kInvalidInput, message, SourcePos{where, line, 0, ""}};
 }
 
 // Record groups in the order the CSV's columns follow.
 int group_rank(const std::string& top) {
-  static const char* order[] = {"case",  "inputs", "status", "message", "objective", "design", "performance",
-                                "constraints", "infeasible_constraints", "notes", "loop", "joint", "seconds"};
+  static const char* order[] = {"case",        "inputs",      "status",
+                                "message",     "objective",   "design",
+                                "performance", "constraints", "infeasible_constraints",
+                                "notes",       "loop",        "joint",
+                                "seconds"};
   for (int i = 0; i < static_cast<int>(std::size(order)); ++i) {
     if (top == order[i]) return i;
   }
@@ -46,7 +49,8 @@ int group_rank(const std::string& top) {
 
 void flatten(const json& v, const std::string& path, int depth, std::vector<std::pair<std::string, const json*>>& out) {
   if (v.is_object()) {
-    for (auto it = v.begin(); it != v.end(); ++it) flatten(it.value(), path.empty() ? it.key() : path + "." + it.key(), depth + 1, out);
+    for (auto it = v.begin(); it != v.end(); ++it)
+      flatten(it.value(), path.empty() ? it.key() : path + "." + it.key(), depth + 1, out);
     return;
   }
   if (v.is_null() && depth <= 1) return;  // a whole group absent (no design): no column of its own
@@ -108,8 +112,12 @@ Expected<Manifest> read_manifest(const std::string& dir) {
 }
 
 Ledger::Ledger(Ledger&& o) noexcept
-    : dir_(std::move(o.dir_)), fd_(o.fd_), manifest_(std::move(o.manifest_)), previous_(std::move(o.previous_)),
-      dropped_(o.dropped_), last_sync_(o.last_sync_) {
+    : dir_(std::move(o.dir_)),
+      fd_(o.fd_),
+      manifest_(std::move(o.manifest_)),
+      previous_(std::move(o.previous_)),
+      dropped_(o.dropped_),
+      last_sync_(o.last_sync_) {
   o.fd_ = -1;
 }
 
@@ -131,7 +139,8 @@ void differences(const json& was, const json& now, const std::string& path, std:
       differences(it.value(), now.contains(it.key()) ? now[it.key()] : json(), p, out);
     }
     for (auto it = now.begin(); it != now.end(); ++it) {
-      if (!was.contains(it.key())) differences(json(), it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
+      if (!was.contains(it.key()))
+        differences(json(), it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
     }
     return;
   }
@@ -177,13 +186,15 @@ Expected<Ledger> Ledger::open(const std::string& dir, const Manifest& manifest, 
       std::string what;
       for (std::size_t i = 0; i < changed.size() && i < 4; ++i) what += (i ? "; " : "") + changed[i];
       if (changed.size() > 4) what += fmt::format("; and {} more", changed.size() - 4);
-      return bad(file, 0, fmt::format("the batch in this folder was run from other inputs ({}): it cannot be resumed "
-                                      "with these; give another --out",
-                                      what));
+      return bad(file, 0,
+                 fmt::format("the batch in this folder was run from other inputs ({}): it cannot be resumed "
+                             "with these; give another --out",
+                             what));
     }
     if (old->shard_index != manifest.shard_index || old->shard_count != manifest.shard_count) {
-      return bad(file, 0, fmt::format("the batch in this folder is shard {}/{}, not {}/{}", old->shard_index,
-                                      old->shard_count, manifest.shard_index, manifest.shard_count));
+      return bad(file, 0,
+                 fmt::format("the batch in this folder is shard {}/{}, not {}/{}", old->shard_index, old->shard_count,
+                             manifest.shard_index, manifest.shard_count));
     }
   } else if (resume && !text.empty()) {
     return bad(path, 0, "a ledger without its batch.json: not resumable (give another --out)");
@@ -215,9 +226,11 @@ Expected<Ledger> Ledger::open(const std::string& dir, const Manifest& manifest, 
       continue;
     }
     const auto id = j["case"].get<std::size_t>();
-    if (id >= manifest.cases || static_cast<int>(id % static_cast<std::size_t>(manifest.shard_count)) != manifest.shard_index) {
-      return bad(path, line_no, fmt::format("case {} is not a case of this batch (shard {}/{} of {} cases)", id,
-                                            manifest.shard_index, manifest.shard_count, manifest.cases));
+    if (id >= manifest.cases ||
+        static_cast<int>(id % static_cast<std::size_t>(manifest.shard_count)) != manifest.shard_index) {
+      return bad(path, line_no,
+                 fmt::format("case {} is not a case of this batch (shard {}/{} of {} cases)", id, manifest.shard_index,
+                             manifest.shard_count, manifest.cases));
     }
     if (j.value("provenance", json()) != manifest.provenance) {
       return bad(path, line_no, fmt::format("case {} was run from other inputs (its provenance differs)", id));
@@ -256,7 +269,8 @@ Status Ledger::append(const std::string& record_text) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return io((fs::path(dir_) / kLedger).string(), fmt::format("cannot append to the ledger: {}", std::strerror(errno)));
+      return io((fs::path(dir_) / kLedger).string(),
+                fmt::format("cannot append to the ledger: {}", std::strerror(errno)));
     }
     done += static_cast<std::size_t>(n);
   }

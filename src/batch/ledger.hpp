@@ -26,13 +26,13 @@ namespace heliodrone::batch {
 
 // What a batch folder is for: checked on resume and merge.
 struct Manifest {
-  std::string study;                 // name
-  nlohmann::ordered_json provenance; // the records' provenance
-  std::size_t cases = 0;             // in the whole study
+  std::string study;                  // name
+  nlohmann::ordered_json provenance;  // the records' provenance
+  std::size_t cases = 0;              // in the whole study
   int shard_index = 0, shard_count = 1;
-  std::size_t shard_cases = 0;       // the cases of this shard
+  std::size_t shard_cases = 0;  // the cases of this shard
   bool complete = false;
-  nlohmann::ordered_json summary;    // when complete
+  nlohmann::ordered_json summary;  // when complete
 
   nlohmann::ordered_json to_json() const;
   static Expected<Manifest> from_json(const nlohmann::ordered_json& j, const std::string& file);

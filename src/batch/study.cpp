@@ -100,11 +100,13 @@ struct Reader {
     if (value.is_number()) {
       const double v = value.get<double>();
       if (k.type == "integer" || k.type == "integer or string") {
-        if (v != std::floor(v)) throw_input_error(where, fmt::format("{} = {}: the key takes a whole number", k.path, v));
+        if (v != std::floor(v))
+          throw_input_error(where, fmt::format("{} = {}: the key takes a whole number", k.path, v));
         value = static_cast<long long>(v);
       }
       if (doc->range && !doc->range->contains(v)) {
-        throw_input_error(where, fmt::format("{} = {} is out of range, must be in {}", k.path, v, doc->range->to_string()));
+        throw_input_error(where,
+                          fmt::format("{} = {} is out of range, must be in {}", k.path, v, doc->range->to_string()));
       }
       l.number = v;
     }
@@ -138,7 +140,8 @@ void read_range(const Reader& r, const TomlTable& t, StudyKey& k) {
   const double step = t.number("step", Range::positive());
   if (to < from) t.fail("to", fmt::format("empty range: to = {} is below from = {}", to, from));
   const double count = std::floor((to - from) / step * (1 + 1e-12) + 1e-9) + 1;
-  if (count > static_cast<double>(kMaxCases)) t.fail("step", fmt::format("the range has more than {} values", kMaxCases));
+  if (count > static_cast<double>(kMaxCases))
+    t.fail("step", fmt::format("the range has more than {} values", kMaxCases));
   for (long long i = 0; i < static_cast<long long>(count); ++i) {
     k.levels.push_back(r.level(k, decimal(from + static_cast<double>(i) * step), t.pos(i == 0 ? "from" : "step")));
   }
@@ -264,17 +267,20 @@ Study read(const std::string& text, const std::string& file) {
       if (doe.contains(k)) doe.fail(k, fmt::format("{} is for the latin-hypercube design", k));
     }
   }
-  if (s.doe != DoeKind::kCaseList && doe.contains("cases_file")) doe.fail("cases_file", "cases_file is for the case-list design");
+  if (s.doe != DoeKind::kCaseList && doe.contains("cases_file"))
+    doe.fail("cases_file", "cases_file is for the case-list design");
 
   const auto params = st.array_of_tables("parameters");
   if (s.doe == DoeKind::kCaseList) {
     if (!params.empty()) {
-      st.fail("parameters", "a case-list design takes its parameters from the case list's columns; remove [[study.parameters]]");
+      st.fail("parameters",
+              "a case-list design takes its parameters from the case list's columns; remove [[study.parameters]]");
     }
     if (!doe.contains("cases_file")) doe.fail("kind", "the case-list design needs cases_file");
     read_case_list(r, s, doe);
   } else {
-    if (params.empty()) st.fail(st.contains("parameters") ? "parameters" : "doe", "no [[study.parameters]]: give what to vary");
+    if (params.empty())
+      st.fail(st.contains("parameters") ? "parameters" : "doe", "no [[study.parameters]]: give what to vary");
     std::vector<Distribution> dists;
     std::vector<int> discrete;  // per key: 1 when its levels are given values (latin hypercube)
     for (const auto& p : params) {
@@ -285,8 +291,8 @@ Study read(const std::string& text, const std::string& file) {
       }
       const bool has_values = p.contains("values");
       const bool has_range = p.contains("from") || p.contains("to") || p.contains("step");
-      const bool has_dist = p.contains("distribution") || p.contains("min") || p.contains("max") || p.contains("mean") ||
-                            p.contains("sd");
+      const bool has_dist = p.contains("distribution") || p.contains("min") || p.contains("max") ||
+                            p.contains("mean") || p.contains("sd");
       if (has_values + has_range + has_dist != 1) {
         p.fail("key", "give exactly one of: values, a range (from, to, step) or a distribution");
       }
@@ -346,7 +352,8 @@ Study read(const std::string& text, const std::string& file) {
   const bool design = s.job == JobKind::kDesign;
   if (!design) {
     for (const char* k : {"solver", "active_tolerance", "max_nodes", "time_limit_per_case_s"}) {
-      if (solver.contains(k)) solver.fail(k, fmt::format("{} is for the design job; the coupled job does not take it", k));
+      if (solver.contains(k))
+        solver.fail(k, fmt::format("{} is for the design job; the coupled job does not take it", k));
     }
   } else if (solver.contains("joint")) {
     solver.fail("joint", "joint is for the coupled job");
@@ -360,17 +367,18 @@ Study read(const std::string& text, const std::string& file) {
   const auto& nodes = option_record("batch.max_nodes").range;
   so.solver = solver.choice_or("solver", so.solver, choices("batch.solver"));
   so.nlp = solver.choice_or("nlp", design ? "ipopt" : "none", choices("batch.nlp"));
-  so.active_tolerance = solver.number_or("active_tolerance", so.active_tolerance,
-                                         option_record("batch.active_tolerance").range);
-  so.max_nodes = solver.integer_or("max_nodes", so.max_nodes, static_cast<long long>(nodes.lo),
-                                   static_cast<long long>(nodes.hi));
+  so.active_tolerance =
+      solver.number_or("active_tolerance", so.active_tolerance, option_record("batch.active_tolerance").range);
+  so.max_nodes =
+      solver.integer_or("max_nodes", so.max_nodes, static_cast<long long>(nodes.lo), static_cast<long long>(nodes.hi));
   so.time_limit_per_case_s = solver.number_or("time_limit_per_case_s", so.time_limit_per_case_s,
                                               option_record("batch.time_limit_per_case_s").range);
   so.joint = solver.boolean_or("joint", so.joint);
 
   const auto outputs = st.table_or_empty("outputs");
   const std::vector<std::string> groups =
-      design ? std::vector<std::string>{"objective", "design", "performance", "constraints", "infeasible_constraints", "notes"}
+      design ? std::vector<std::string>{"objective", "design", "performance", "constraints", "infeasible_constraints",
+                                        "notes"}
              : std::vector<std::string>{"objective", "design", "loop", "joint"};
   const std::vector<std::string> defaults =
       design ? std::vector<std::string>{"objective", "design", "performance", "constraints"}
@@ -383,7 +391,8 @@ Study read(const std::string& text, const std::string& file) {
     if (!known) {
       std::string list;
       for (const auto& g : groups) list += (list.empty() ? "" : ", ") + g;
-      outputs.fail("keep", fmt::format("'{}' is not an output of the {} job; its groups: {}", k, to_string(s.job), list));
+      outputs.fail("keep",
+                   fmt::format("'{}' is not an output of the {} job; its groups: {}", k, to_string(s.job), list));
     }
   }
   doc.finish();
@@ -395,9 +404,12 @@ Study read(const std::string& text, const std::string& file) {
 const char* to_string(JobKind k) { return k == JobKind::kCoupled ? "coupled" : "design"; }
 const char* to_string(DoeKind k) {
   switch (k) {
-    case DoeKind::kFullFactorial: return "full-factorial";
-    case DoeKind::kLatinHypercube: return "latin-hypercube";
-    case DoeKind::kCaseList: return "case-list";
+    case DoeKind::kFullFactorial:
+      return "full-factorial";
+    case DoeKind::kLatinHypercube:
+      return "latin-hypercube";
+    case DoeKind::kCaseList:
+      return "case-list";
   }
   return "?";
 }

@@ -34,9 +34,9 @@ struct Level {
 };
 
 struct StudyKey {
-  std::string path;          // formulation key path
-  std::string type;          // its type in the formulation reference
-  SourcePos where;           // the `key` value, or the case list's header cell
+  std::string path;  // formulation key path
+  std::string type;  // its type in the formulation reference
+  SourcePos where;   // the `key` value, or the case list's header cell
   std::vector<Level> levels;
 };
 

@@ -20,7 +20,8 @@ const std::vector<KeyDoc>& table() {
       {"study.catalog", "string", "", "the formulation's", kNone,
        "catalogue folder, relative to the study file's folder, in place of the formulation's"},
       {"study.job", "string", "", "\"design\"", kNone,
-       "\"design\" (the catalogue design optimiser, [design]) or \"coupled\" (the coupled job, [field]/[path]/[design])"},
+       "\"design\" (the catalogue design optimiser, [design]) or \"coupled\" (the coupled job, "
+       "[field]/[path]/[design])"},
 
       {"study.doe", "table", "", "", kNone, "the design of experiments: which cases the parameters make"},
       {"study.doe.kind", "string", "", "\"full-factorial\"", kNone,
@@ -45,7 +46,8 @@ const std::vector<KeyDoc>& table() {
        "the values, each of the key's TOML type (`[[4], [6], [4, 6, 8]]` for design.rotors); with latin-hypercube, "
        "equally likely discrete levels"},
       {"study.parameters[].from", "number", "", "", Range::any(), "full factorial: first value of a range"},
-      {"study.parameters[].to", "number", "", "", Range::any(), "full factorial: last value (reached when a whole number of steps away)"},
+      {"study.parameters[].to", "number", "", "", Range::any(),
+       "full factorial: last value (reached when a whole number of steps away)"},
       {"study.parameters[].step", "number", "", "", Range::positive(), "full factorial: step of the range"},
       {"study.parameters[].distribution", "string", "", "", kNone,
        "latin hypercube: \"uniform\" (min, max), \"log-uniform\" (0 < min < max), \"normal\" (mean, sd; min and max "
@@ -56,7 +58,8 @@ const std::vector<KeyDoc>& table() {
       {"study.parameters[].sd", "number", "", "", Range::positive(), "normal distribution: standard deviation"},
 
       {"study.solver", "table", "", "", kNone, "how each case is solved"},
-      {"study.solver.solver", "string", "", "\"bnb\"", kNone, "design job: \"bnb\", \"enumerate\" or \"bonmin\" (when built)"},
+      {"study.solver.solver", "string", "", "\"bnb\"", kNone,
+       "design job: \"bnb\", \"enumerate\" or \"bonmin\" (when built)"},
       {"study.solver.nlp", "string", "", "\"ipopt\" (design), \"none\" (coupled)", kNone,
        "node NLP: \"ipopt\", \"nlopt\" or \"none\" (exact bracketing only)"},
       {"study.solver.active_tolerance", "number", "", "0.001", option_record("batch.active_tolerance").range,
@@ -67,9 +70,12 @@ const std::vector<KeyDoc>& table() {
        "still running at twice the limit (and 5 s more) is stopped and recorded as `limit`"},
       {"study.solver.joint", "boolean", "", "true", kNone, "coupled job: also search the joint optimum"},
 
-      {"study.outputs", "table", "", "", kNone, "what each record keeps besides case, inputs, status, message, seconds and provenance"},
-      {"study.outputs.keep", "array of strings", "", "[\"objective\", \"design\", \"performance\", \"constraints\"] "
-       "(design), [\"objective\", \"design\", \"loop\", \"joint\"] (coupled)", kNone,
+      {"study.outputs", "table", "", "", kNone,
+       "what each record keeps besides case, inputs, status, message, seconds and provenance"},
+      {"study.outputs.keep", "array of strings", "",
+       "[\"objective\", \"design\", \"performance\", \"constraints\"] "
+       "(design), [\"objective\", \"design\", \"loop\", \"joint\"] (coupled)",
+       kNone,
        "groups kept: design job: objective, design, performance, constraints, infeasible_constraints, notes; coupled "
        "job: objective, design, loop, joint; or one field of a group (\"performance.auw_g\")"},
   };

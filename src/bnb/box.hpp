@@ -26,9 +26,9 @@
 #include <array>
 #include <vector>
 
+#include "../model/design_model.hpp"
 #include "problem.hpp"
 #include "relaxed_solve.hpp"
-#include "../model/design_model.hpp"
 
 namespace heliodrone::bnb {
 
@@ -56,7 +56,10 @@ struct FamilySummary {
 
 struct CountSummary {
   int min = 1 << 30, max = -1;
-  void add(int v) { min = std::min(min, v); max = std::max(max, v); }
+  void add(int v) {
+    min = std::min(min, v);
+    max = std::max(max, v);
+  }
 };
 
 struct BoxSummaries {
@@ -87,7 +90,8 @@ struct Box {
   }
 };
 
-inline RelaxedSolution relaxed_solve(const Box& box, const PhysicsConstants& c, double prune_below_score = -kUnlimited) {
+inline RelaxedSolution relaxed_solve(const Box& box, const PhysicsConstants& c,
+                                     double prune_below_score = -kUnlimited) {
   return relaxed_solve(box.props, *box.base, c, box.capacity, prune_below_score);
 }
 

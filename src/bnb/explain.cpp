@@ -68,7 +68,8 @@ std::vector<ExcludedDesign> excluded_better_designs(const Problem& problem, cons
       ConstraintLimits one = relaxed;
       one.setting(c) = limits.setting(c);
       const RelaxedSolution r = problem.solve_leaf(alt.design.point.leaf, one);
-      if (!r.feasible || !better(objective, r.objective, solved.objective)) e.excluded_by.push_back(constraint_def(c).key);
+      if (!r.feasible || !better(objective, r.objective, solved.objective))
+        e.excluded_by.push_back(constraint_def(c).key);
     }
     if (e.excluded_by.empty()) {
       e.jointly = true;
@@ -135,8 +136,8 @@ std::vector<ConstraintRelaxation> infeasibility_relaxations(const Problem& probl
       continue;
     }
     double infeasible = r.limit;
-    for (int i = 0; i < 60 && std::abs(feasible - infeasible) > relative_tolerance * std::max(std::abs(feasible), 1e-12);
-         ++i) {
+    for (int i = 0;
+         i < 60 && std::abs(feasible - infeasible) > relative_tolerance * std::max(std::abs(feasible), 1e-12); ++i) {
       const double mid = 0.5 * (feasible + infeasible);
       if (auto rec = solve_at(mid)) {
         feasible = mid;

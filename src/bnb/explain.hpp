@@ -35,8 +35,8 @@ std::vector<ExcludedDesign> excluded_better_designs(const Problem& problem, cons
 struct ConstraintRelaxation {
   std::string constraint;
   std::string unit;
-  double limit = 0;            // the problem's
-  bool has_limit = true;       // false: a switch (cell_voltage)
+  double limit = 0;       // the problem's
+  bool has_limit = true;  // false: a switch (cell_voltage)
   bool alone_makes_feasible = false;
   // The least relaxed limit at which a design exists (found by bisection to `relative_tolerance`);
   // absent for a switch, or when no limit in the constraint's allowed range suffices (then only

@@ -13,11 +13,11 @@
 
 #include <vector>
 
-#include "relaxed_solve.hpp"
 #include "../core/dual.hpp"
 #include "../model/constraints.hpp"
 #include "../model/flight_model.hpp"
 #include "../nlp/nlp.hpp"
+#include "relaxed_solve.hpp"
 
 namespace heliodrone::bnb {
 

@@ -41,7 +41,7 @@ namespace {
 constexpr double kNone = -std::numeric_limits<double>::infinity();
 
 struct Interval {
-  double a = 0, b = 0;  // capacity [mAh], or step indices when the capacity is stepped
+  double a = 0, b = 0;   // capacity [mAh], or step indices when the capacity is stepped
   double bound = kNone;  // score (maximised)
   long order = 0;        // creation order: ties go to the older (determinism)
 };
@@ -124,7 +124,8 @@ LeafSearch::PayloadRange LeafSearch::largest_payload(double ca, double cb, doubl
   // Resolution well inside the certified gap at the smallest objective the leaf can have (the
   // gap at x_hi would be wider than tolerance() at the incumbent: never certified).
   const double dev = leaf_.props.device_payload_kg;
-  const double tol = 0.25 * std::max(opt_.absolute_tolerance, opt_.relative_tolerance * std::max(std::abs(dev + x_lo_), 1e-12));
+  const double tol =
+      0.25 * std::max(opt_.absolute_tolerance, opt_.relative_tolerance * std::max(std::abs(dev + x_lo_), 1e-12));
   double lo = std::max(x_lo_, known_ok), hi = x_hi_;
   if (known_ok >= x_lo_) {
     // Galloping up from a payload known to pass: near the incumbent the bound is a few

@@ -33,9 +33,9 @@
 
 #include <limits>
 
-#include "relaxed_solve.hpp"
 #include "../model/flight_model.hpp"
 #include "../nlp/nlp.hpp"
+#include "relaxed_solve.hpp"
 
 namespace heliodrone::bnb {
 
@@ -50,9 +50,9 @@ struct LeafSolveOptions {
 };
 
 struct LeafSolveStats {
-  long intervals = 0;     // interval bounds computed
-  long evaluations = 0;   // states evaluated (points and bounds)
-  long nlp_solves = 0;    // local phase
+  long intervals = 0;    // interval bounds computed
+  long evaluations = 0;  // states evaluated (points and bounds)
+  long nlp_solves = 0;   // local phase
   long nlp_optimal = 0;
   bool certified = true;  // false: stopped by max_intervals or the capacity resolution
   double unresolved_bound = std::numeric_limits<double>::quiet_NaN();  // objective units, when not certified

@@ -21,11 +21,16 @@ namespace heliodrone::bnb {
 
 const char* to_string(Domain d) {
   switch (d) {
-    case kPairs: return "pairs";
-    case kEscs: return "escs";
-    case kFamilies: return "families";
-    case kRotors: return "rotors";
-    case kDevices: return "devices";
+    case kPairs:
+      return "pairs";
+    case kEscs:
+      return "escs";
+    case kFamilies:
+      return "families";
+    case kRotors:
+      return "rotors";
+    case kDevices:
+      return "devices";
   }
   return "?";
 }
@@ -56,8 +61,8 @@ bool maker_matches(const std::string& filter, const std::string& maker) {
   return !f.empty() && (m == f || (m.size() > f.size() && m.compare(0, f.size(), f) == 0 && m[f.size()] == ' '));
 }
 
-bool in_list(const std::vector<std::string>& list, const std::string& value, bool (*match)(const std::string&,
-                                                                                            const std::string&)) {
+bool in_list(const std::vector<std::string>& list, const std::string& value,
+             bool (*match)(const std::string&, const std::string&)) {
   if (list.empty()) return true;
   return std::any_of(list.begin(), list.end(), [&](const std::string& f) { return match(f, value); });
 }
@@ -89,9 +94,9 @@ void check_filter(const ItemFilter& f, const Items& items, const char* key) {
     }
     SourcePos pos = f.ids_where;
     pos.field = std::string("design.") + key + ".ids";
-    throw_input_error(pos, fmt::format("'{}' is not in the catalogue's {}; {}: {}", id, key,
-                                       near.empty() ? "some that are" : "similar ids",
-                                       join_sorted(near.empty() ? all : near, 12)));
+    throw_input_error(
+        pos, fmt::format("'{}' is not in the catalogue's {}; {}: {}", id, key,
+                         near.empty() ? "some that are" : "similar ids", join_sorted(near.empty() ? all : near, 12)));
   }
   for (const auto& maker : f.makers) {
     if (std::any_of(items.begin(), items.end(), [&](const auto& x) { return maker_matches(maker, x.maker); })) continue;
@@ -135,8 +140,8 @@ double rule_max_thrust_n(const PairItem& it, double voltage_v, double rpm_share,
   double power = it.motor_max_power_w;
   if (std::isfinite(it.motor_max_current_a)) power = std::min(power, voltage_v * it.motor_max_current_a);
   if (std::isfinite(power)) {
-    best = std::min(best, std::pow(power * c.figure_of_merit * std::sqrt(2.0 * c.air_density_kg_m3 * it.disk_area_m2),
-                                   2.0 / 3.0));
+    best = std::min(
+        best, std::pow(power * c.figure_of_merit * std::sqrt(2.0 * c.air_density_kg_m3 * it.disk_area_m2), 2.0 / 3.0));
   }
   return best;
 }
@@ -185,19 +190,21 @@ void Problem::build_models(Problem& p, const Catalog& catalog, const DesignParam
   auto fit = fit_propulsion(catalog, {}, fo);
   if (!fit) {
     if (kind == PropulsionKind::kMotor || p.spec_.pairing.mode == PairingMode::kRule) {
-      throw_input_error(p.spec_.where, fmt::format("propulsion = \"{}\" needs the motor model fitted on the catalogue's "
-                                                   "thrust tables, which failed: {}",
-                                                   propulsion_model_name(kind), fit.error().message));
+      throw_input_error(p.spec_.where,
+                        fmt::format("propulsion = \"{}\" needs the motor model fitted on the catalogue's "
+                                    "thrust tables, which failed: {}",
+                                    propulsion_model_name(kind), fit.error().message));
     }
-    p.notes_.push_back(fmt::format("the motor model could not be fitted on the catalogue ({}): beyond a table its last "
-                                   "segment's power law continues and full-throttle thrust does not move with the "
-                                   "pack voltage",
-                                   fit.error().message));
+    p.notes_.push_back(
+        fmt::format("the motor model could not be fitted on the catalogue ({}): beyond a table its last "
+                    "segment's power law continues and full-throttle thrust does not move with the "
+                    "pack voltage",
+                    fit.error().message));
   } else {
-    p.notes_.push_back(fmt::format("{} propulsion: the motor model fitted on the catalogue's {} thrust tables ({} "
-                                   "hover-band points; bench air {:g} kg/m^3, ESC efficiency {:g})",
-                                   propulsion_model_name(kind), fit->combinations, fit->points,
-                                   fo.bench_density_kg_m3, fo.esc_efficiency));
+    p.notes_.push_back(fmt::format(
+        "{} propulsion: the motor model fitted on the catalogue's {} thrust tables ({} "
+        "hover-band points; bench air {:g} kg/m^3, ESC efficiency {:g})",
+        propulsion_model_name(kind), fit->combinations, fit->points, fo.bench_density_kg_m3, fo.esc_efficiency));
   }
   PhysicsConstants bench = params.physics;
   bench.air_density_kg_m3 = params.physics.bench_air_density_kg_m3;
@@ -258,11 +265,16 @@ void Problem::build_models(Problem& p, const Catalog& catalog, const DesignParam
 
 int Problem::domain_size(Domain d) const {
   switch (d) {
-    case kPairs: return static_cast<int>(pairs_.size());
-    case kEscs: return static_cast<int>(escs_.size());
-    case kFamilies: return static_cast<int>(families_.size());
-    case kRotors: return static_cast<int>(rotors_.size());
-    case kDevices: return static_cast<int>(devices_.size());
+    case kPairs:
+      return static_cast<int>(pairs_.size());
+    case kEscs:
+      return static_cast<int>(escs_.size());
+    case kFamilies:
+      return static_cast<int>(families_.size());
+    case kRotors:
+      return static_cast<int>(rotors_.size());
+    case kDevices:
+      return static_cast<int>(devices_.size());
   }
   return 0;
 }
@@ -279,7 +291,8 @@ double Problem::frame_mass_kg(int rotors, double diameter_m) const {
 
 Expected<Problem> Problem::build(const Formulation& f, const Catalog& catalog) {
   if (!f.design) {
-    return Error{ErrorCode::kInvalidInput, "the formulation has no [design] section", SourcePos{f.file, 0, 0, "design"}};
+    return Error{ErrorCode::kInvalidInput, "the formulation has no [design] section",
+                 SourcePos{f.file, 0, 0, "design"}};
   }
   return build(*f.design, design_parameters(*f.design, f.physics, f.prices), catalog, f.name);
 }
@@ -315,8 +328,8 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
       }
     }
     for (auto& [fam, fitted] : fams) {
-      if (!spec.batteries.cells.empty() &&
-          std::find(spec.batteries.cells.begin(), spec.batteries.cells.end(), fam.cells) == spec.batteries.cells.end()) {
+      if (!spec.batteries.cells.empty() && std::find(spec.batteries.cells.begin(), spec.batteries.cells.end(),
+                                                     fam.cells) == spec.batteries.cells.end()) {
         continue;
       }
       FamilyItem item;
@@ -352,11 +365,13 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
       props.push_back(&pr);
     }
     auto allowed_motor = [&](const std::string& id) -> const Motor* {
-      for (auto* m : motors) if (m->id == id) return m;
+      for (auto* m : motors)
+        if (m->id == id) return m;
       return nullptr;
     };
     auto allowed_prop = [&](const std::string& id) -> const Propeller* {
-      for (auto* pr : props) if (pr->id == id) return pr;
+      for (auto* pr : props)
+        if (pr->id == id) return pr;
       return nullptr;
     };
     const PropellerMassFit fit(catalog);
@@ -383,7 +398,10 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
       return it;
     };
     auto keep = [&](PairItem it) {
-      if (it.cells_mask_any == 0) { ++no_cells; return; }
+      if (it.cells_mask_any == 0) {
+        ++no_cells;
+        return;
+      }
       p.pairs_.push_back(std::move(it));
     };
     if (spec.pairing.mode == PairingMode::kCombinations) {
@@ -394,8 +412,9 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
         PairItem it = make_pair(*m, *pr);
         it.combination_id = comb.id;
         it.label = comb.id;
-        const int c = comb.cells > 0 ? comb.cells
-                                     : static_cast<int>(std::lround(comb.voltage_v / params.physics.cell_voltage_nominal_v));
+        const int c = comb.cells > 0
+                          ? comb.cells
+                          : static_cast<int>(std::lround(comb.voltage_v / params.physics.cell_voltage_nominal_v));
         it.fixed_cells = c;
         double thrust_g = comb.max_thrust_g;
         for (const auto& pt : comb.points) thrust_g = std::max(thrust_g, pt.thrust_g);
@@ -432,11 +451,14 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
         }
       }
     }
-    if (no_cells) p.notes_.push_back(fmt::format("{} motor+propeller pairs left out: no battery family of a cell count they fly", no_cells));
+    if (no_cells)
+      p.notes_.push_back(
+          fmt::format("{} motor+propeller pairs left out: no battery family of a cell count they fly", no_cells));
     if (no_mass) {
-      p.notes_.push_back(fmt::format("{} motor+propeller pairs use a propeller without a stated mass: estimated as "
-                                     "{:.3g} g x (D/in)^{:.3f}, fitted to the catalogue's propellers",
-                                     no_mass, fit.k, fit.p));
+      p.notes_.push_back(
+          fmt::format("{} motor+propeller pairs use a propeller without a stated mass: estimated as "
+                      "{:.3g} g x (D/in)^{:.3f}, fitted to the catalogue's propellers",
+                      no_mass, fit.k, fit.p));
     }
 
     // The data and motor models: the motor model fitted on this catalogue's tables (no APC data
@@ -476,9 +498,10 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
         if (!e.burst_stated && std::isfinite(e.max_current_a)) ids.push_back(e.id);
       }
       if (!ids.empty()) {
-        p.notes_.push_back(fmt::format("takeoff_esc_current: {} ESC(s) state no burst_current_a; their continuous "
-                                       "max_current_a is used: {}",
-                                       ids.size(), fmt::join(ids, ", ")));
+        p.notes_.push_back(
+            fmt::format("takeoff_esc_current: {} ESC(s) state no burst_current_a; their continuous "
+                        "max_current_a is used: {}",
+                        ids.size(), fmt::join(ids, ", ")));
       }
     }
     if (params.limits.on(Constraint::kTakeoffBatteryCurrent)) {
@@ -487,9 +510,10 @@ Expected<Problem> Problem::build(const DesignSpec& spec, const DesignParameters&
         if (!f.family.burst_discharge_c) names.push_back(f.family.name);
       }
       if (!names.empty()) {
-        p.notes_.push_back(fmt::format("takeoff_battery_current: battery line(s) {} have packs without "
-                                       "burst_discharge_c; the continuous C-rating is used",
-                                       fmt::join(names, ", ")));
+        p.notes_.push_back(
+            fmt::format("takeoff_battery_current: battery line(s) {} have packs without "
+                        "burst_discharge_c; the continuous C-rating is used",
+                        fmt::join(names, ", ")));
       }
     }
     p.refresh();
@@ -511,22 +535,26 @@ std::string Problem::objective_check(DesignObjective objective) const {
   }
   if (unknown.empty()) return "";
   std::set<std::string> names(unknown.begin(), unknown.end());
-  return fmt::format("max-thrust-margin needs the full-throttle thrust of every motor+propeller; {} state none ({}): "
-                     "leave them out with the [design.motors] or [design.propellers] filters",
-                     unknown.size(), join_sorted(names, 8));
+  return fmt::format(
+      "max-thrust-margin needs the full-throttle thrust of every motor+propeller; {} state none ({}): "
+      "leave them out with the [design.motors] or [design.propellers] filters",
+      unknown.size(), join_sorted(names, 8));
 }
 
 Status Problem::set_parameters(const DesignParameters& parameters) {
   if (auto why = validate(parameters); !why.empty()) return Error{ErrorCode::kInvalidInput, why, {}};
   if (parameters.lines.size() != params_.lines.size()) {
-    return Error{ErrorCode::kInvalidInput, "the own battery lines are part of the problem's structure: rebuild to add or "
-                                           "remove one", {}};
+    return Error{ErrorCode::kInvalidInput,
+                 "the own battery lines are part of the problem's structure: rebuild to add or "
+                 "remove one",
+                 {}};
   }
   for (std::size_t i = 0; i < parameters.lines.size(); ++i) {
     if (parameters.lines[i].name != params_.lines[i].name || parameters.lines[i].cells != params_.lines[i].cells) {
       return Error{ErrorCode::kInvalidInput,
                    fmt::format("battery line '{}': its name and cell count are the problem's structure",
-                               parameters.lines[i].name), {}};
+                               parameters.lines[i].name),
+                   {}};
     }
   }
   {
@@ -535,8 +563,10 @@ Status Problem::set_parameters(const DesignParameters& parameters) {
     const FlightModel& b = params_.flight;
     if (a.propulsion != b.propulsion || a.esc_efficiency != b.esc_efficiency ||
         parameters.physics.bench_air_density_kg_m3 != params_.physics.bench_air_density_kg_m3) {
-      return Error{ErrorCode::kInvalidInput, "the propulsion model, its ESC efficiency and the bench air density are "
-                                             "the problem's structure: rebuild to change them", {}};
+      return Error{ErrorCode::kInvalidInput,
+                   "the propulsion model, its ESC efficiency and the bench air density are "
+                   "the problem's structure: rebuild to change them",
+                   {}};
     }
   }
   // Prices by rule are recomputed from the items' own figures (mass, diameter).
@@ -585,8 +615,7 @@ Status Problem::set_objective_and_limits(DesignObjective objective, const Constr
 void Problem::refresh_objective_and_limits() {
   setup_.objective = params_.objective;
   setup_.limits = params_.limits;
-  setup_.extra_payload_max_kg =
-      params_.objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0;
+  setup_.extra_payload_max_kg = params_.objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0;
 }
 
 Status Problem::set_parameter(std::string_view key_path, double value) {
@@ -658,7 +687,8 @@ void Problem::refresh() {
   }
   for (auto& e : escs_) {
     e.cells_mask = check_cells ? e.cells_mask_in_range : e.cells_mask_any;
-    if (e.price.estimated) e.price = Price{prm.prices.esc_usd, true, fmt::format("estimated: {:.4g} USD per ESC", prm.prices.esc_usd)};
+    if (e.price.estimated)
+      e.price = Price{prm.prices.esc_usd, true, fmt::format("estimated: {:.4g} USD per ESC", prm.prices.esc_usd)};
     e.price_usd = e.price.usd;
   }
   refresh_models();
@@ -707,7 +737,8 @@ void Problem::refresh_models() {
   const double nominal_v = cell_counts_.empty() ? 0.0 : pack_voltage_v(cell_counts_.front(), c);
   for (auto& it : pairs_) {
     if (thesis) {
-      it.propulsion = std::make_shared<MomentumPropulsion>(it.diameter_m, it.pitch_m, nominal_v > 0 ? nominal_v : 1.0, bench);
+      it.propulsion =
+          std::make_shared<MomentumPropulsion>(it.diameter_m, it.pitch_m, nominal_v > 0 ? nominal_v : 1.0, bench);
       it.relax_disk_area_m2 = it.disk_area_m2;
       continue;
     }
@@ -745,14 +776,15 @@ void Problem::refresh_models() {
   const int k_lo = *std::min_element(devices_.begin(), devices_.end());
   const int k_hi = *std::max_element(devices_.begin(), devices_.end());
   const double extra = params_.objective == DesignObjective::kMaxPayload ? params_.max_extra_g / 1000.0 : 0.0;
-  const double m_lo = n_lo * (pair_lo + esc_lo) + frame_mass_kg(n_lo, d_lo) + fixed_mass_kg_ +
-                      k_lo * payload_per_device_kg_ + bat_lo;
+  const double m_lo =
+      n_lo * (pair_lo + esc_lo) + frame_mass_kg(n_lo, d_lo) + fixed_mass_kg_ + k_lo * payload_per_device_kg_ + bat_lo;
   const double m_hi = n_hi * (pair_hi + esc_hi) + frame_mass_kg(n_hi, d_hi) + fixed_mass_kg_ +
                       k_hi * payload_per_device_kg_ + bat_hi + extra;
   const double t_lo = c.gravity_m_s2 * m_lo / n_hi;
   const double t_hi = c.gravity_m_s2 * m_hi / n_lo * std::max(1.0, params_.limits.thrust_factor_2to1()) * (1 + 1e-9);
   for (auto& it : pairs_) {
-    auto b = refined_power_law_lower_bound(*it.propulsion, {c.air_density_kg_m3, 0.0}, t_lo, std::max(t_hi, t_lo * 1.01));
+    auto b =
+        refined_power_law_lower_bound(*it.propulsion, {c.air_density_kg_m3, 0.0}, t_lo, std::max(t_hi, t_lo * 1.01));
     // A bound that cannot be had (it cannot: power_curve_at fails only for non-positive thrust)
     // would be no bound at all: a vanishing k keeps the relaxation valid.
     const double k = b && b->k > 0 ? b->k : 1e-12;
@@ -768,8 +800,8 @@ bool Problem::leaf_properties(const Leaf& leaf, DesignProperties<double>& out) c
   if (!(pr.cells_mask & bit) || !(esc.cells_mask & bit)) return false;
   const int n = rotors_[static_cast<std::size_t>(leaf[kRotors])];
   const int k = devices_[static_cast<std::size_t>(leaf[kDevices])];
-  out.mass_fixed_kg = n * (pr.mass_kg + esc.mass_kg) + frame_mass_kg(n, pr.diameter_m) + fixed_mass_kg_ +
-                      k * payload_per_device_kg_;
+  out.mass_fixed_kg =
+      n * (pr.mass_kg + esc.mass_kg) + frame_mass_kg(n, pr.diameter_m) + fixed_mass_kg_ + k * payload_per_device_kg_;
   out.rotors = n;
   out.disk_area_m2 = pr.disk_area_m2;
   out.voltage_v = fam.voltage_v;
@@ -846,7 +878,8 @@ double Problem::profile_share(const Leaf& leaf) const {
   DesignProperties<double> props;
   if (!leaf_properties(leaf, props) || !pr.propulsion) return fallback;
   const SolveSetup s = leaf_setup(leaf);
-  const double cap = std::isfinite(s.capacity_max_mAh) ? 0.5 * (s.capacity_min_mAh + s.capacity_max_mAh) : s.capacity_min_mAh;
+  const double cap =
+      std::isfinite(s.capacity_max_mAh) ? 0.5 * (s.capacity_min_mAh + s.capacity_max_mAh) : s.capacity_min_mAh;
   const double m = props.mass_fixed_kg + props.battery_intercept_kg + props.battery_slope_kg_per_mAh * cap;
   auto p = pr.propulsion->power_curve_at(c.gravity_m_s2 * m / props.rotors, {c.air_density_kg_m3, 0.0});
   if (!p || !(p->rpm > 0) || !(p->battery_power_w > 0)) return fallback;
@@ -901,8 +934,9 @@ RelaxedSolution Problem::solve_leaf(const Leaf& leaf, const ConstraintLimits& li
 std::string Problem::describe(const Leaf& leaf) const {
   const auto& pr = pairs_[static_cast<std::size_t>(leaf[kPairs])];
   const auto& fam = families_[static_cast<std::size_t>(leaf[kFamilies])];
-  return fmt::format("{}, ESC {}, {} ({}S), {} rotors, {} devices", pr.label, escs_[static_cast<std::size_t>(leaf[kEscs])].id,
-                     fam.family.name, fam.family.cells, rotors_[static_cast<std::size_t>(leaf[kRotors])],
+  return fmt::format("{}, ESC {}, {} ({}S), {} rotors, {} devices", pr.label,
+                     escs_[static_cast<std::size_t>(leaf[kEscs])].id, fam.family.name, fam.family.cells,
+                     rotors_[static_cast<std::size_t>(leaf[kRotors])],
                      devices_[static_cast<std::size_t>(leaf[kDevices])]);
 }
 

@@ -17,8 +17,6 @@
 #include <string_view>
 #include <vector>
 
-#include "leaf_solve.hpp"
-#include "relaxed_solve.hpp"
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
 #include "../model/design_model.hpp"
@@ -31,6 +29,8 @@
 #include "../physics/sizing.hpp"
 #include "../propulsion/data_propulsion.hpp"
 #include "../propulsion/motor_propulsion.hpp"
+#include "leaf_solve.hpp"
+#include "relaxed_solve.hpp"
 
 namespace heliodrone {
 struct Formulation;
@@ -50,9 +50,9 @@ inline constexpr double kBenchAirDensity_kg_m3 = 1.225;
 inline constexpr const char* kDefaultLeafNlp = "nlopt";
 
 struct PairItem {
-  std::string label;           // combination id, or "motor + propeller"
+  std::string label;                                   // combination id, or "motor + propeller"
   std::string motor_id, propeller_id, combination_id;  // combination_id "" under the rule
-  double mass_kg = 0;          // motor + propeller
+  double mass_kg = 0;                                  // motor + propeller
   bool propeller_mass_estimated = false;
   double diameter_m = 0, pitch_m = 0, disk_area_m2 = 0;
   unsigned cells_mask_any = 0;       // cell-count indices it can fly at all (a combination: its test cells)
@@ -69,12 +69,12 @@ struct PairItem {
   std::shared_ptr<const DataPropulsion> table;     // data: the pair's own thrust table (null: none)
   std::optional<MotorPropellerModel> motor_model;  // data, motor: the fitted motor model of the pair
   // Derived from the parameters (refreshed by set_parameters):
-  unsigned cells_mask = 0;     // the mask in use (in range when cell_voltage is on)
+  unsigned cells_mask = 0;  // the mask in use (in range when cell_voltage is on)
   // Full throttle at the problem's air density: the catalogue's (thesis propulsion), or the
   // model's at the end-of-flight voltage bound of each cell count (data, motor; an upper bound
   // of any leaf's, which takes it at its own end-of-flight voltage).
   std::array<double, kMaxCellCounts> max_thrust_n{};
-  double price_usd = 0;        // motor + propeller
+  double price_usd = 0;                               // motor + propeller
   std::shared_ptr<const PropulsionModel> propulsion;  // the model the leaves fly (power_curve_at)
   // Disk area of the momentum-form rotor whose power k T^1.5 (with the node constants' M and
   // share) is below this pair's battery-side power at every thrust a leaf can hover at: the
@@ -97,8 +97,8 @@ struct EscItem {
 };
 
 struct FamilyItem {
-  BatteryFamily family;        // as fitted or stated (its C-rating before any override)
-  bool fitted_range = false;   // capacity_min/max_mAh of `family` are the packs it was fitted to
+  BatteryFamily family;       // as fitted or stated (its C-rating before any override)
+  bool fitted_range = false;  // capacity_min/max_mAh of `family` are the packs it was fitted to
   int cell_index = 0;
   // Derived:
   double voltage_v = 0;

@@ -9,11 +9,11 @@
 
 #include <vector>
 
-#include "relaxed_solve.hpp"
 #include "../core/dual2.hpp"
 #include "../model/constraints.hpp"
 #include "../model/design_model.hpp"
 #include "../nlp/nlp.hpp"
+#include "relaxed_solve.hpp"
 
 namespace heliodrone::bnb {
 

@@ -69,7 +69,10 @@ Interval feasible_capacities(const Reduced& r, double a) {
       double& kept = rising ? hi : lo;  // the end where phi >= 0: the answer
       for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, hi); ++i) {
         const double f = phi(x);
-        if ((f >= 0) == rising) hi = x; else lo = x;
+        if ((f >= 0) == rising)
+          hi = x;
+        else
+          lo = x;
         // Converged to rounding (phi within a few ulps of its terms): step from x towards the
         // feasible side by 1e-15, 2e-15, ... until phi >= 0 (one probe unless at a double root).
         if (std::abs(f) <= 8 * std::numeric_limits<double>::epsilon() * (gamma * x * x + r.b * x * x * x + a)) {
@@ -259,8 +262,12 @@ RelaxedSolution relaxed_solve(const DesignProperties<double>& p, const SolveSetu
     case DesignObjective::kMinMass:
       out.objective = p.mass_fixed_kg + 0.0 + p.battery_intercept_kg + p.battery_slope_kg_per_mAh * best_cap;
       break;
-    case DesignObjective::kMinCost: out.objective = p.cost_fixed_usd + p.battery_usd_per_mAh * best_cap; break;
-    default: out.objective = objective_value(setup.objective, p, state_at(p, setup, c, best_cap, 0.0)); break;
+    case DesignObjective::kMinCost:
+      out.objective = p.cost_fixed_usd + p.battery_usd_per_mAh * best_cap;
+      break;
+    default:
+      out.objective = objective_value(setup.objective, p, state_at(p, setup, c, best_cap, 0.0));
+      break;
   }
   return out;
 }

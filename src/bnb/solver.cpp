@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 
 #include "bnb/box.hpp"
-#include "core/options.hpp"
 #include "bnb/relaxation_nlp.hpp"
+#include "core/options.hpp"
 
 namespace heliodrone::bnb {
 
@@ -20,10 +20,14 @@ const char* to_string(SolverKind k) { return k == SolverKind::kEnumerate ? "enum
 
 const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kOptimal: return "optimal";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kLimit: return "limit";
-    case SolveStatus::kCutoff: return "cutoff";
+    case SolveStatus::kOptimal:
+      return "optimal";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kLimit:
+      return "limit";
+    case SolveStatus::kCutoff:
+      return "cutoff";
   }
   return "?";
 }
@@ -195,7 +199,7 @@ class Search {
   }
   bool near(double score) const { return have_inc_ && score >= inc_score_ - near_band(); }
   std::vector<std::pair<double, Leaf>> near_leaves_;  // solved, or a single-leaf box's bound
-  double crowded_bound_ = kNoScore;  // the best bound of a larger box pruned near the incumbent
+  double crowded_bound_ = kNoScore;                   // the best bound of a larger box pruned near the incumbent
   // A leaf solved at `score`: kept when it could come near the final incumbent (which is above
   // the current one, or above the cutoff while there is none). Past kMaxNear kept, the ties are
   // given up as unknown (a search with a cutoff and no incumbent can solve millions of leaves).
@@ -233,7 +237,7 @@ class Search {
   std::string stop_reason_;
   NodeQueue open_;
   std::array<std::vector<double>, kNumDomains> probe_scratch_;  // process()'s item scores
-  std::vector<std::vector<double>> key_scratch_;  // branch()'s buffers
+  std::vector<std::vector<double>> key_scratch_;                // branch()'s buffers
   std::vector<std::size_t> order_scratch_;
   std::vector<char> in_low_scratch_;
   std::optional<Node> dive_;
@@ -272,7 +276,8 @@ void Search::consider_leaf(const Leaf& leaf) {
   const bool improved = !have_inc_ || best_.front().score > inc_score_;
   have_inc_ = true;
   inc_score_ = best_.front().score;
-  if (improved && opt_.verify_leaves_with_nlp && nlp_ && pb_.closed_form()) verify_leaf_with_nlp(props, setup, r.objective);
+  if (improved && opt_.verify_leaves_with_nlp && nlp_ && pb_.closed_form())
+    verify_leaf_with_nlp(props, setup, r.objective);
 }
 
 void Search::consider_incumbents() {
@@ -298,10 +303,18 @@ void Search::verify_leaf_with_nlp(const DesignProperties<double>& props, const S
   auto res = nlp_->solve(problem, problem.default_start(), opt_.nlp_options);
   sum_.seconds_nlp += seconds_since(t0);
   switch (res.outcome) {
-    case nlp::NlpOutcome::kOptimal: ++sum_.relaxation_nlps.optimal; break;
-    case nlp::NlpOutcome::kInfeasible: ++sum_.relaxation_nlps.infeasible; break;
-    case nlp::NlpOutcome::kLimit: ++sum_.relaxation_nlps.limit; break;
-    case nlp::NlpOutcome::kFailed: ++sum_.relaxation_nlps.failed; break;
+    case nlp::NlpOutcome::kOptimal:
+      ++sum_.relaxation_nlps.optimal;
+      break;
+    case nlp::NlpOutcome::kInfeasible:
+      ++sum_.relaxation_nlps.infeasible;
+      break;
+    case nlp::NlpOutcome::kLimit:
+      ++sum_.relaxation_nlps.limit;
+      break;
+    case nlp::NlpOutcome::kFailed:
+      ++sum_.relaxation_nlps.failed;
+      break;
   }
   if (res.outcome != nlp::NlpOutcome::kOptimal ||
       std::abs(problem.objective_in_units(res.x) - exact.objective) > 1e-6 * std::max(1.0, std::abs(exact.objective))) {
@@ -409,10 +422,18 @@ std::optional<double> Search::relaxation_nlp(const Box& box, const Node& node, c
     auto res = nlp_->solve(problem, x0, options);
     sum_.seconds_nlp += seconds_since(t0);
     switch (res.outcome) {
-      case nlp::NlpOutcome::kOptimal: ++sum_.relaxation_nlps.optimal; break;
-      case nlp::NlpOutcome::kInfeasible: ++sum_.relaxation_nlps.infeasible; break;
-      case nlp::NlpOutcome::kLimit: ++sum_.relaxation_nlps.limit; break;
-      case nlp::NlpOutcome::kFailed: ++sum_.relaxation_nlps.failed; break;
+      case nlp::NlpOutcome::kOptimal:
+        ++sum_.relaxation_nlps.optimal;
+        break;
+      case nlp::NlpOutcome::kInfeasible:
+        ++sum_.relaxation_nlps.infeasible;
+        break;
+      case nlp::NlpOutcome::kLimit:
+        ++sum_.relaxation_nlps.limit;
+        break;
+      case nlp::NlpOutcome::kFailed:
+        ++sum_.relaxation_nlps.failed;
+        break;
     }
     if (res.outcome == nlp::NlpOutcome::kOptimal && !res.x.empty()) {
       x_out = res.x;
@@ -445,11 +466,26 @@ void Search::process(Node node) {
       for (std::size_t k = 0; k < set.size(); ++k) {
         const int i = set[k];
         switch (d) {
-          case kPairs: s.pairs = {}; s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]); break;
-          case kEscs: s.escs = {}; s.escs.add(pb_.escs()[static_cast<std::size_t>(i)]); break;
-          case kFamilies: s.families = {}; s.families.add(pb_.families()[static_cast<std::size_t>(i)]); break;
-          case kRotors: s.rotors = {}; s.rotors.add(pb_.rotors()[static_cast<std::size_t>(i)]); break;
-          case kDevices: s.devices = {}; s.devices.add(pb_.devices()[static_cast<std::size_t>(i)]); break;
+          case kPairs:
+            s.pairs = {};
+            s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]);
+            break;
+          case kEscs:
+            s.escs = {};
+            s.escs.add(pb_.escs()[static_cast<std::size_t>(i)]);
+            break;
+          case kFamilies:
+            s.families = {};
+            s.families.add(pb_.families()[static_cast<std::size_t>(i)]);
+            break;
+          case kRotors:
+            s.rotors = {};
+            s.rotors.add(pb_.rotors()[static_cast<std::size_t>(i)]);
+            break;
+          case kDevices:
+            s.devices = {};
+            s.devices.add(pb_.devices()[static_cast<std::size_t>(i)]);
+            break;
         }
         const double score = probe_score(s);
         if (score == kNoScore || prunable(score)) {
@@ -575,19 +611,44 @@ void Search::branch(Node& node, const BoxSummaries& base, double bound, const st
       }
     };
     switch (d) {
-      case kPairs: s.pairs = {}; each([&](std::size_t i) { s.pairs.add(pb_.pairs()[i]); }); break;
-      case kEscs: s.escs = {}; each([&](std::size_t i) { s.escs.add(pb_.escs()[i]); }); break;
-      case kFamilies: s.families = {}; each([&](std::size_t i) { s.families.add(pb_.families()[i]); }); break;
-      case kRotors: s.rotors = {}; each([&](std::size_t i) { s.rotors.add(pb_.rotors()[i]); }); break;
-      case kDevices: s.devices = {}; each([&](std::size_t i) { s.devices.add(pb_.devices()[i]); }); break;
+      case kPairs:
+        s.pairs = {};
+        each([&](std::size_t i) { s.pairs.add(pb_.pairs()[i]); });
+        break;
+      case kEscs:
+        s.escs = {};
+        each([&](std::size_t i) { s.escs.add(pb_.escs()[i]); });
+        break;
+      case kFamilies:
+        s.families = {};
+        each([&](std::size_t i) { s.families.add(pb_.families()[i]); });
+        break;
+      case kRotors:
+        s.rotors = {};
+        each([&](std::size_t i) { s.rotors.add(pb_.rotors()[i]); });
+        break;
+      case kDevices:
+        s.devices = {};
+        each([&](std::size_t i) { s.devices.add(pb_.devices()[i]); });
+        break;
     }
     const double score = probe_score(s);
     switch (d) {
-      case kPairs: s.pairs = base.pairs; break;
-      case kEscs: s.escs = base.escs; break;
-      case kFamilies: s.families = base.families; break;
-      case kRotors: s.rotors = base.rotors; break;
-      case kDevices: s.devices = base.devices; break;
+      case kPairs:
+        s.pairs = base.pairs;
+        break;
+      case kEscs:
+        s.escs = base.escs;
+        break;
+      case kFamilies:
+        s.families = base.families;
+        break;
+      case kRotors:
+        s.rotors = base.rotors;
+        break;
+      case kDevices:
+        s.devices = base.devices;
+        break;
     }
     return score;
   };
@@ -615,7 +676,10 @@ void Search::branch(Node& node, const BoxSummaries& base, double bound, const st
         const auto& it = pb_.pairs();
         add_key([&](int i) { return it[static_cast<std::size_t>(i)].mass_kg; });
         add_key([&](int i) { return it[static_cast<std::size_t>(i)].disk_area_m2; });
-        add_key([&](int i) { return *std::max_element(it[static_cast<std::size_t>(i)].max_thrust_n.begin(), it[static_cast<std::size_t>(i)].max_thrust_n.end()); });
+        add_key([&](int i) {
+          return *std::max_element(it[static_cast<std::size_t>(i)].max_thrust_n.begin(),
+                                   it[static_cast<std::size_t>(i)].max_thrust_n.end());
+        });
         add_key([&](int i) { return it[static_cast<std::size_t>(i)].motor_max_current_a; });
         add_key([&](int i) { return cells_of(it[static_cast<std::size_t>(i)].cells_mask); });
         break;
@@ -634,7 +698,9 @@ void Search::branch(Node& node, const BoxSummaries& base, double bound, const st
         add_key([&](int i) { return it[static_cast<std::size_t>(i)].family.max_discharge_c; });
         break;
       }
-      default: add_key([&](int i) { return static_cast<double>(i); }); break;  // sorted counts: bisect
+      default:
+        add_key([&](int i) { return static_cast<double>(i); });
+        break;  // sorted counts: bisect
     }
     auto& order = order_scratch_;
     auto& in_low = in_low_scratch_;
@@ -771,7 +837,8 @@ void Search::finish() {
   }
   // Open nodes that cannot beat the incumbent do not keep the search from being finished.
   const bool no_backend = stop_reason_.rfind("unknown NLP", 0) == 0;
-  const bool unfinished = stopped_ && (no_backend || (open_bound != kNoScore && !(have_inc_ && open_bound <= cutoff())));
+  const bool unfinished =
+      stopped_ && (no_backend || (open_bound != kNoScore && !(have_inc_ && open_bound <= cutoff())));
   if (unfinished) {
     sum_.status = SolveStatus::kLimit;
     sum_.message = stop_reason_;
@@ -848,8 +915,9 @@ std::vector<std::string> explain_infeasible(const Problem& pb) {
     one.limits.setting(d.id).enabled = true;
     one.limits.setting(d.id).limit = root_setup.limits.limit(d.id);
     if (!relaxed_solve(root.props, one, pb.node_constants()).feasible) {
-      out.push_back(fmt::format("{} (limit {} {}): no catalogue item can meet it, even at the best end of every property",
-                                d.key, root_setup.limits.limit(d.id), d.unit));
+      out.push_back(
+          fmt::format("{} (limit {} {}): no catalogue item can meet it, even at the best end of every property", d.key,
+                      root_setup.limits.limit(d.id), d.unit));
     }
   }
   if (out.empty()) {
@@ -874,7 +942,8 @@ Summary solve(const Problem& problem, const SolverOptions& options) {
     const PhysicsConstants& c = problem.constants();
     sum.models = fmt::format("propulsion {}, battery {}", propulsion_model_name(fm.propulsion), to_string(fm.battery));
     if (fm.propulsion == PropulsionKind::kMomentum) {
-      sum.models += fmt::format(" (figure of merit {:g}, motor current share {:g}", c.figure_of_merit, c.motor_current_share);
+      sum.models +=
+          fmt::format(" (figure of merit {:g}, motor current share {:g}", c.figure_of_merit, c.motor_current_share);
     } else {
       sum.models += fmt::format(" (ESC efficiency {:g}, max duty {:g}", fm.esc_efficiency, fm.max_duty);
     }
@@ -902,13 +971,15 @@ Summary solve(const Problem& problem, const SolverOptions& options) {
   }
   search.finish();
   if (!problem.closed_form()) {
-    sum.notes.push_back(fmt::format("leaves solved by the certified leaf solve (relative gap {:g}, local NLP {}): {} "
-                                    "interval bounds, {} local NLPs",
-                                    options.leaf_relative_gap, options.leaf_nlp, sum.leaf_intervals, sum.leaf_nlps));
+    sum.notes.push_back(
+        fmt::format("leaves solved by the certified leaf solve (relative gap {:g}, local NLP {}): {} "
+                    "interval bounds, {} local NLPs",
+                    options.leaf_relative_gap, options.leaf_nlp, sum.leaf_intervals, sum.leaf_nlps));
     if (sum.uncertified_leaves > 0) {
-      sum.notes.push_back(fmt::format("WARNING: {} leaves stopped short of their certificate (interval cap): their "
-                                      "optimum may be missed",
-                                      sum.uncertified_leaves));
+      sum.notes.push_back(
+          fmt::format("WARNING: {} leaves stopped short of their certificate (interval cap): their "
+                      "optimum may be missed",
+                      sum.uncertified_leaves));
     }
   }
   if (sum.status == SolveStatus::kInfeasible) sum.infeasible_constraints = explain_infeasible(problem);

@@ -24,15 +24,15 @@
 // node whose NLP fails twice keeps its parent's bound (still valid) and is counted.
 
 #include <functional>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "../nlp/nlp.hpp"
 #include "problem.hpp"
 #include "relaxed_solve.hpp"
-#include "../nlp/nlp.hpp"
 
 namespace heliodrone::bnb {
 
@@ -49,7 +49,7 @@ const char* to_string(SolveStatus s);
 struct Progress {
   long nodes = 0;
   long open_nodes = 0;
-  double incumbent = 0;   // objective units; NaN when none
+  double incumbent = 0;  // objective units; NaN when none
   double bound = 0;
   double seconds = 0;
 };
@@ -72,16 +72,16 @@ struct SolverOptions {
   std::string nlp = "ipopt";
   // When set, makes the node NLP solver in place of `nlp` (tests inject failing solvers).
   std::function<std::unique_ptr<nlp::NlpSolver>()> nlp_factory;
-  long max_nodes = 10'000'000;       // nodes processed (bnb)
-  double time_limit_s = 3600;        // wall clock, checked after every NLP and leaf batch
-  double relative_gap = 1e-9;        // stop when (bound - best) / max(|best|, 1e-12) <= this
-  double absolute_gap = 1e-12;       // ... or bound - best <= this (objective units)
-  long enumerate_below = 48;         // nodes with at most this many leaves are enumerated
+  long max_nodes = 10'000'000;  // nodes processed (bnb)
+  double time_limit_s = 3600;   // wall clock, checked after every NLP and leaf batch
+  double relative_gap = 1e-9;   // stop when (bound - best) / max(|best|, 1e-12) <= this
+  double absolute_gap = 1e-12;  // ... or bound - best <= this (objective units)
+  long enumerate_below = 48;    // nodes with at most this many leaves are enumerated
   // Summary::ties_known: nodes pruned within 1e-9 of the incumbent with at most this many leaves
   // are enumerated (the node where the optimum is found often has its bound); 0: ties_known stays
   // false whenever such a node is pruned.
   long tie_enumerate_below = 0;
-  int propagation_rounds = 4;        // probing passes per node
+  int propagation_rounds = 4;  // probing passes per node
   // The N best distinct designs (by catalogue choice, one capacity each), best first; ties broken
   // by catalogue order. With top > 1 nothing that could tie the N-th is pruned, so the list is
   // exactly enumeration's; with top = 1 the gap tolerances apply.
@@ -134,12 +134,12 @@ struct ConstraintCheck {
 };
 
 struct DesignCheck {
-  bool ok = false;          // evaluate_hover ran
-  std::string message;      // when !ok
+  bool ok = false;      // evaluate_hover ran
+  std::string message;  // when !ok
   double flight_time_min = 0, auw_kg = 0, battery_mass_kg = 0, hover_power_w = 0, hover_current_a = 0;
   double motor_current_a = 0, thrust_to_weight = 0, battery_current_margin = 0, rpm = 0, torque_nm = 0;
   double cost_usd = 0, payload_kg = 0;
-  double max_thrust_n = 0;                   // all rotors at full throttle; inf when unknown
+  double max_thrust_n = 0;  // all rotors at full throttle; inf when unknown
   // Under the lipo battery: loaded voltage and current at the end of the flight (where the
   // currents and full-throttle thrust are checked), and the state of charge there.
   double end_voltage_v = 0, end_current_a = 0, end_soc = 0;
@@ -148,9 +148,9 @@ struct DesignCheck {
   bool cruise = false;
   double cruise_speed_m_s = 0, cruise_headwind_m_s = 0, range_km = 0;
   bool cruise_at_min = false, cruise_at_max = false;  // the best speed is a bound of the cruise range
-  std::string models;                        // "propulsion data, battery lipo"
-  std::vector<ConstraintCheck> constraints;  // the enabled, applicable ones, in table order
-  double worst_violation = 0;                // max over constraints (<= 0 when all hold)
+  std::string models;                                 // "propulsion data, battery lipo"
+  std::vector<ConstraintCheck> constraints;           // the enabled, applicable ones, in table order
+  double worst_violation = 0;                         // max over constraints (<= 0 when all hold)
 };
 
 // Independent re-check of a design under the problem's models, every constraint evaluated by the
@@ -166,7 +166,7 @@ DesignCheck check_design(const Problem& problem, const DesignPoint& design, doub
 // fitted to. `point` stays valid for re-use with the same built problem (warm starts).
 struct DesignRecord {
   DesignPoint point;
-  std::string label;  // Problem::describe
+  std::string label;                                        // Problem::describe
   std::string motor, propeller, combination, esc, battery;  // combination "" under rule pairing
   int cells = 0, rotors = 0, devices = 0;
   double diameter_in = 0, pitch_in = 0;
@@ -194,32 +194,32 @@ struct Summary {
   std::optional<DesignPoint> best;
   std::optional<DesignRecord> design;     // best, self-contained (solve() fills it)
   std::vector<Alternative> alternatives;  // the `top` best, best first (the first is `design`)
-  double objective = 0;      // of best; NaN when none
-  double best_bound = 0;     // objective units; for min-objectives a lower bound
-  double gap = 0;            // relative; 0 when proved optimal, inf when no design
+  double objective = 0;                   // of best; NaN when none
+  double best_bound = 0;                  // objective units; for min-objectives a lower bound
+  double gap = 0;                         // relative; 0 when proved optimal, inf when no design
   // The leaves that could tie with the optimum: when ties_known, tied_leaves lists every other
   // leaf whose value comes within 1e-9 (relative) of it; the rest are worse by more (every box
   // pruned within that band was solved leaf by leaf; see SolverOptions::tie_enumerate_below).
   // Top 1 and a finished search only. The Pareto fronts use it to spare their tie-break solve.
   bool ties_known = false;
   std::vector<Leaf> tied_leaves;
-  double combinations = 0;   // leaves of the problem
-  long nodes = 0;            // nodes processed (bnb) / leaves visited (enumerate)
-  long leaf_solves = 0;      // leaves solved exactly (bracketing, or the certified leaf solve)
+  double combinations = 0;  // leaves of the problem
+  long nodes = 0;           // nodes processed (bnb) / leaves visited (enumerate)
+  long leaf_solves = 0;     // leaves solved exactly (bracketing, or the certified leaf solve)
   // The certified leaf solves (data, motor, lipo models): their local-phase NLPs, interval
   // bounds, and leaves whose certificate fell short (interval cap or capacity resolution).
   long leaf_nlps = 0, leaf_nlps_optimal = 0, leaf_intervals = 0, uncertified_leaves = 0;
-  std::string models;        // "propulsion thesis, battery thesis" (what the leaves flew)
-  long node_solves = 0;      // exact solves at node boxes (probes and bounds): with leaf_solves, the
-                             // model evaluations a peer method's budget is compared against
-  NlpCounts relaxation_nlps; // node NLPs through the backend, by outcome
-  long nlp_retries = 0;      // second starts after a failed node NLP
-  long failed_nodes = 0;     // nodes whose NLP failed twice (kept with the parent's bound)
-  long nlp_disagreements = 0;// NLP optimum off the exact relaxed optimum by > 1e-6 relative
-  long items_removed = 0;    // by propagation
+  std::string models;          // "propulsion thesis, battery thesis" (what the leaves flew)
+  long node_solves = 0;        // exact solves at node boxes (probes and bounds): with leaf_solves, the
+                               // model evaluations a peer method's budget is compared against
+  NlpCounts relaxation_nlps;   // node NLPs through the backend, by outcome
+  long nlp_retries = 0;        // second starts after a failed node NLP
+  long failed_nodes = 0;       // nodes whose NLP failed twice (kept with the parent's bound)
+  long nlp_disagreements = 0;  // NLP optimum off the exact relaxed optimum by > 1e-6 relative
+  long items_removed = 0;      // by propagation
   long pruned_nodes = 0;
   long infeasible_nodes = 0;
-  double worst_violation = 0;  // best design re-checked by check_design
+  double worst_violation = 0;                       // best design re-checked by check_design
   std::vector<std::string> infeasible_constraints;  // when infeasible: what no item could meet at the root
   std::vector<std::string> notes;                   // from the problem builder
   double seconds_total = 0, seconds_propagation = 0, seconds_nlp = 0, seconds_leaves = 0;

@@ -46,8 +46,8 @@ void append_rows(const Problem& pb, const DesignPoint& d, const DesignProperties
       if (pair.fixed_cells > 0) lo = std::max(lo, pair.fixed_cells), hi = std::min(hi, pair.fixed_cells);
       const auto cv = cell_voltage_check(fam.family.cells, lo, hi >= 1000 ? 0 : hi);
       // Reported as the cells outside the allowed range; the limit is the range's top.
-      ConstraintCheck row = make_check(Constraint::kCellVoltage, fam.family.cells, hi >= 1000 ? fam.family.cells : hi,
-                                       0);
+      ConstraintCheck row =
+          make_check(Constraint::kCellVoltage, fam.family.cells, hi >= 1000 ? fam.family.cells : hi, 0);
       row.violation = cv.outside;
       row.slack = -cv.outside;
       row.active = cv.at_bound;
@@ -55,10 +55,10 @@ void append_rows(const Problem& pb, const DesignPoint& d, const DesignProperties
       continue;
     }
     if (!applies(def.id, props)) continue;
-    out.constraints.push_back(make_check(def.id, constraint_value(def.id, props, s), lim.limit(def.id), active_tolerance));
+    out.constraints.push_back(
+        make_check(def.id, constraint_value(def.id, props, s), lim.limit(def.id), active_tolerance));
   }
 }
-
 
 // Checks at one capacity; appends the constraint rows to `out`.
 bool check_at(const Problem& pb, const DesignPoint& d, double capacity_mAh, double active_tolerance, DesignCheck& out) {
@@ -71,8 +71,8 @@ bool check_at(const Problem& pb, const DesignPoint& d, double capacity_mAh, doub
   const auto& lim = pb.setup().limits;
   // Mass built up again from the items (not from DesignProperties).
   const double payload_kg = k * pb.payload_per_device_kg() + d.extra_payload_kg;
-  const double mass_without_battery = n * (pair.mass_kg + esc.mass_kg) + pb.frame_mass_kg(n, pair.diameter_m) +
-                                      pb.fixed_mass_kg() + payload_kg;
+  const double mass_without_battery =
+      n * (pair.mass_kg + esc.mass_kg) + pb.frame_mass_kg(n, pair.diameter_m) + pb.fixed_mass_kg() + payload_kg;
   const double voltage = pack_voltage_v(fam.family.cells, c);
   const double tmax = pair.max_thrust_n[static_cast<std::size_t>(fam.cell_index)];
   MomentumPropulsion prop(pair.diameter_m, pair.pitch_m, voltage, c,
@@ -143,8 +143,8 @@ bool check_at_model(const Problem& pb, const DesignPoint& d, double capacity_mAh
   const auto& fm = pb.flight_model();
   const auto& lim = pb.setup().limits;
   const double payload_kg = k * pb.payload_per_device_kg() + d.extra_payload_kg;
-  const double mass_without_battery = n * (pair.mass_kg + esc.mass_kg) + pb.frame_mass_kg(n, pair.diameter_m) +
-                                      pb.fixed_mass_kg() + payload_kg;
+  const double mass_without_battery =
+      n * (pair.mass_kg + esc.mass_kg) + pb.frame_mass_kg(n, pair.diameter_m) + pb.fixed_mass_kg() + payload_kg;
   const double battery_kg = fam.family.mass_g(capacity_mAh) / 1000.0;
   const double auw = mass_without_battery + battery_kg;
   const double thrust = c.gravity_m_s2 * auw / n;
@@ -234,9 +234,9 @@ bool check_at_model(const Problem& pb, const DesignPoint& d, double capacity_mAh
       lim.on(Constraint::kTakeoffBatteryCurrent)) {
     // Momentum climb on the induced share (T V_c + (1 - phi) P x), the profile share as in hover,
     // the climb work at the drive efficiency.
-    const double climb_w = climb_shaft_power_w(thrust, pair.disk_area_m2, rho, (1 - phi) * hover->battery_power_w, 0.0,
-                                               b.climb_rate_m_s) +
-                           phi * hover->battery_power_w + thrust * b.climb_rate_m_s * (1.0 / eta - 1.0);
+    const double climb_w =
+        climb_shaft_power_w(thrust, pair.disk_area_m2, rho, (1 - phi) * hover->battery_power_w, 0.0, b.climb_rate_m_s) +
+        phi * hover->battery_power_w + thrust * b.climb_rate_m_s * (1.0 / eta - 1.0);
     s.takeoff_motor_current_a = share * climb_w / end_v;
     s.takeoff_battery_current_a = (n * climb_w + fm.extra_power_w()) / end_v;
   }
@@ -351,9 +351,9 @@ DesignRecord describe_design(const Problem& pb, const DesignPoint& point, double
   if (fam.fitted_range && (point.capacity_mAh < fam.family.min_capacity_mAh * (1 - 1e-9) ||
                            point.capacity_mAh > fam.family.max_capacity_mAh * (1 + 1e-9))) {
     r.capacity_extrapolated = true;
-    r.extrapolation_note = fmt::format("{:.0f} mAh is outside the {:.0f}-{:.0f} mAh packs the {} line was fitted to",
-                                       point.capacity_mAh, fam.family.min_capacity_mAh, fam.family.max_capacity_mAh,
-                                       fam.family.name);
+    r.extrapolation_note =
+        fmt::format("{:.0f} mAh is outside the {:.0f}-{:.0f} mAh packs the {} line was fitted to", point.capacity_mAh,
+                    fam.family.min_capacity_mAh, fam.family.max_capacity_mAh, fam.family.name);
   }
   auto note = [&](const char* part, const Price& p) {
     if (p.estimated) r.price_notes.push_back(fmt::format("{} {:.0f} USD {}", part, p.usd, p.basis));
@@ -362,8 +362,8 @@ DesignRecord describe_design(const Problem& pb, const DesignPoint& point, double
   note("propeller", pair.propeller_price);
   note("ESC", esc.price);
   if (fam.price_per_mAh.estimated) {
-    r.price_notes.push_back(fmt::format("battery {:.0f} USD {}", fam.price_per_mAh.usd * point.capacity_mAh,
-                                        fam.price_per_mAh.basis));
+    r.price_notes.push_back(
+        fmt::format("battery {:.0f} USD {}", fam.price_per_mAh.usd * point.capacity_mAh, fam.price_per_mAh.basis));
   }
   r.price_notes.push_back(fmt::format("frame {:.0f} USD ([prices] frame_usd)", pb.frame_cost_usd()));
   r.check = check_design(pb, point, active_tolerance);
@@ -392,10 +392,11 @@ std::string Summary::full_report() const {
   s += fmt::format("nodes           {} ({} pruned, {} infeasible, {} items removed by propagation)\n", nodes,
                    pruned_nodes, infeasible_nodes, items_removed);
   s += fmt::format("leaf solves     {}\n", leaf_solves);
-  s += fmt::format("node NLPs       {} (optimal {}, infeasible {}, limit {}, failed {}; {} retries, {} failed nodes, "
-                   "{} disagreements with the exact relaxed solve)\n",
-                   relaxation_nlps.total(), relaxation_nlps.optimal, relaxation_nlps.infeasible, relaxation_nlps.limit,
-                   relaxation_nlps.failed, nlp_retries, failed_nodes, nlp_disagreements);
+  s += fmt::format(
+      "node NLPs       {} (optimal {}, infeasible {}, limit {}, failed {}; {} retries, {} failed nodes, "
+      "{} disagreements with the exact relaxed solve)\n",
+      relaxation_nlps.total(), relaxation_nlps.optimal, relaxation_nlps.infeasible, relaxation_nlps.limit,
+      relaxation_nlps.failed, nlp_retries, failed_nodes, nlp_disagreements);
   s += fmt::format("time            {:.4f} s (propagation {:.4f}, NLP {:.4f}, leaves {:.4f})\n", seconds_total,
                    seconds_propagation, seconds_nlp, seconds_leaves);
   for (const auto& c : infeasible_constraints) s += "infeasible      " + c + "\n";

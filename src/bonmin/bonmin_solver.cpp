@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -23,8 +23,8 @@
 #include <BonTNLPSolver.hpp>
 #include <CoinError.hpp>
 
-#include "core/dual.hpp"
 #include "bnb/relaxed_solve.hpp"
+#include "core/dual.hpp"
 #include "model/constraints.hpp"
 #include "model/design_model.hpp"
 #include "model/objectives.hpp"
@@ -37,15 +37,27 @@ using bnb::Domain;
 using Ipopt::Index;
 using Ipopt::Number;
 
-constexpr double kBigCurrentA = 1e6;   // stands in for an unlimited rating
-constexpr double kBigThrustN = 1e7;    // stands in for missing thrust data
-constexpr double kCapacityCapAh = 1e4; // stands in for an unbounded capacity, as the relaxation does
+constexpr double kBigCurrentA = 1e6;    // stands in for an unlimited rating
+constexpr double kBigThrustN = 1e7;     // stands in for missing thrust data
+constexpr double kCapacityCapAh = 1e4;  // stands in for an unbounded capacity, as the relaxation does
 
 // The 13 hover-model properties, then capacity [mAh] and extra payload [kg]: the directions of
 // the dual numbers.
 enum Property : int {
-  kMass, kRotors, kArea, kVoltage, kThrust, kMotorCurrent, kEscCurrent, kIntercept, kSlope, kCRate,
-  kDevicePayload, kCostFixed, kUsdPerMAh, kNumProperties
+  kMass,
+  kRotors,
+  kArea,
+  kVoltage,
+  kThrust,
+  kMotorCurrent,
+  kEscCurrent,
+  kIntercept,
+  kSlope,
+  kCRate,
+  kDevicePayload,
+  kCostFixed,
+  kUsdPerMAh,
+  kNumProperties
 };
 constexpr int kCapacityDir = kNumProperties;
 constexpr int kPayloadDir = kNumProperties + 1;
@@ -86,7 +98,8 @@ class DesignMinlp : public Bonmin::TMINLP {
     if (with_payload_) payload_index_ = n_++;
 
     // Item data with unlimited values replaced where some item of the domain is limited.
-    motor_rows_ = std::any_of(pairs.begin(), pairs.end(), [](const auto& p) { return std::isfinite(p.motor_max_current_a); });
+    motor_rows_ =
+        std::any_of(pairs.begin(), pairs.end(), [](const auto& p) { return std::isfinite(p.motor_max_current_a); });
     esc_rows_ = std::any_of(escs.begin(), escs.end(), [](const auto& e) { return std::isfinite(e.max_current_a); });
     thrust_.assign(pairs.size() * fams.size(), 0.0);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
@@ -126,15 +139,18 @@ class DesignMinlp : public Bonmin::TMINLP {
       row.terms.push_back({var, 1.0});
       bool all = true;
       for (std::size_t f = 0; f < fams.size(); ++f) {
-        if (mask & (1u << fams[f].cell_index)) row.terms.push_back({offset_[bnb::kFamilies] + static_cast<int>(f), -1.0});
-        else all = false;
+        if (mask & (1u << fams[f].cell_index))
+          row.terms.push_back({offset_[bnb::kFamilies] + static_cast<int>(f), -1.0});
+        else
+          all = false;
       }
       if (all) return;  // accepts every family: no row
       row.lower = -kInfinity();
       row.upper = 0.0;
       linear_.push_back(row);
     };
-    for (std::size_t i = 0; i < pairs.size(); ++i) compat(offset_[bnb::kPairs] + static_cast<int>(i), pairs[i].cells_mask);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      compat(offset_[bnb::kPairs] + static_cast<int>(i), pairs[i].cells_mask);
     for (std::size_t e = 0; e < escs.size(); ++e) compat(offset_[bnb::kEscs] + static_cast<int>(e), escs[e].cells_mask);
     if (capacity_index_ >= 0) {
       // capacity [Ah] - sum y_f hi_f [Ah] <= 0 and sum y_f lo_f - capacity <= 0.
@@ -192,7 +208,8 @@ class DesignMinlp : public Bonmin::TMINLP {
   }
 
   // --- TMINLP ---
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, Ipopt::TNLP::IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    Ipopt::TNLP::IndexStyleEnum& index_style) override {
     n = n_;
     m = m_;
     nnz_jac_g = n_ * m_;  // dense: the problems are small
@@ -482,10 +499,19 @@ class DesignMinlp : public Bonmin::TMINLP {
       const auto& v = lin.value;
       if (!(v[kMass] > 0) || !(v[kRotors] > 0) || !(v[kArea] > 0) || !(v[kVoltage] > 0)) return false;
       DesignProperties<D> p;
-      D* fields[] = {&p.mass_fixed_kg, &p.rotors, &p.disk_area_m2, &p.voltage_v, &p.max_thrust_per_rotor_n,
-                     &p.motor_max_current_a, &p.esc_max_current_a, &p.battery_intercept_kg,
-                     &p.battery_slope_kg_per_mAh, &p.battery_max_discharge_c, &p.device_payload_kg,
-                     &p.cost_fixed_usd, &p.battery_usd_per_mAh};
+      D* fields[] = {&p.mass_fixed_kg,
+                     &p.rotors,
+                     &p.disk_area_m2,
+                     &p.voltage_v,
+                     &p.max_thrust_per_rotor_n,
+                     &p.motor_max_current_a,
+                     &p.esc_max_current_a,
+                     &p.battery_intercept_kg,
+                     &p.battery_slope_kg_per_mAh,
+                     &p.battery_max_discharge_c,
+                     &p.device_payload_kg,
+                     &p.cost_fixed_usd,
+                     &p.battery_usd_per_mAh};
       for (int k = 0; k < kNumProperties; ++k) {
         *fields[k] = std::isfinite(v[k]) ? D::variable(v[k], k) : D(v[k]);
       }
@@ -556,12 +582,18 @@ class DesignMinlp : public Bonmin::TMINLP {
 
 const char* status_text(Bonmin::Bab::MipStatuses s) {
   switch (s) {
-    case Bonmin::Bab::FeasibleOptimal: return "FeasibleOptimal";
-    case Bonmin::Bab::ProvenInfeasible: return "ProvenInfeasible";
-    case Bonmin::Bab::Feasible: return "Feasible";
-    case Bonmin::Bab::UnboundedOrInfeasible: return "UnboundedOrInfeasible";
-    case Bonmin::Bab::NoSolutionKnown: return "NoSolutionKnown";
-    default: return "unknown";
+    case Bonmin::Bab::FeasibleOptimal:
+      return "FeasibleOptimal";
+    case Bonmin::Bab::ProvenInfeasible:
+      return "ProvenInfeasible";
+    case Bonmin::Bab::Feasible:
+      return "Feasible";
+    case Bonmin::Bab::UnboundedOrInfeasible:
+      return "UnboundedOrInfeasible";
+    case Bonmin::Bab::NoSolutionKnown:
+      return "NoSolutionKnown";
+    default:
+      return "unknown";
   }
 }
 
@@ -582,7 +614,8 @@ bool leaf_objective(const bnb::Problem& problem, const bnb::Leaf& leaf, double c
     objective = sum / static_cast<double>(std::max<std::size_t>(1, setup.screening_capacities_mAh.size()));
     return true;
   }
-  const auto s = design_state<double>(p, capacity_mAh, payload_kg, problem.constants(), setup.limits.thrust_factor_2to1());
+  const auto s =
+      design_state<double>(p, capacity_mAh, payload_kg, problem.constants(), setup.limits.thrust_factor_2to1());
   objective = objective_value(setup.objective, p, s);
   return std::isfinite(objective);
 }
@@ -663,8 +696,12 @@ bnb::Summary solve_in_process(const bnb::Problem& problem, const BonminOptions& 
       case Bonmin::Bab::FeasibleOptimal:
         summary.status = summary.best ? bnb::SolveStatus::kOptimal : bnb::SolveStatus::kLimit;
         break;
-      case Bonmin::Bab::ProvenInfeasible: summary.status = bnb::SolveStatus::kInfeasible; break;
-      default: summary.status = bnb::SolveStatus::kLimit; break;
+      case Bonmin::Bab::ProvenInfeasible:
+        summary.status = bnb::SolveStatus::kInfeasible;
+        break;
+      default:
+        summary.status = bnb::SolveStatus::kLimit;
+        break;
     }
     if (summary.best && std::isfinite(summary.best_bound)) {
       const double score_gap = to_score(problem.setup().objective, summary.best_bound) -
@@ -766,7 +803,8 @@ bnb::Summary solve_in_child(const bnb::Problem& problem, const BonminOptions& op
     w.worst_violation = s.worst_violation;
     w.nodes = s.nodes;
     w.message_length = static_cast<int>(s.message.size());
-    const bool ok = write_all(result_pipe[1], &w, sizeof w) && write_all(result_pipe[1], s.message.data(), s.message.size());
+    const bool ok =
+        write_all(result_pipe[1], &w, sizeof w) && write_all(result_pipe[1], s.message.data(), s.message.size());
     std::fflush(stdout);
     ::_exit(ok ? 0 : 1);
   }

@@ -36,9 +36,9 @@ struct BonminOptions {
   std::string algorithm = "B-BB";  // Bonmin's bonmin.algorithm: B-BB, B-OA, B-QG, B-Hyb, B-Ecp, B-iFP
   double time_limit_s = 600;       // Bonmin's own limit: checked between NLPs (Bonmin#51)
   long node_limit = 1'000'000;
-  double nlp_max_cpu_s = 5;        // per node NLP, so one long solve cannot overrun the limit
+  double nlp_max_cpu_s = 5;  // per node NLP, so one long solve cannot overrun the limit
   int nlp_max_iterations = 500;
-  bool sos1 = false;               // declare each domain SOS1 too (Cbc branches the set)
+  bool sos1 = false;  // declare each domain SOS1 too (Cbc branches the set)
   // Bonmin's bonmin.variable_selection. B-BB's implicit choice, nlp-strong-branching, trips
   // Cbc's OsiSimpleInteger::createBranch assertion on some of our models (2 of 30 small
   // synthetic instances); strong-branching (Bonmin's documented default) did not on the same 30.
@@ -46,8 +46,8 @@ struct BonminOptions {
   // When the child aborts, the solve is repeated with these in turn (strong-branching crashes
   // in Cbc's CbcNode::chooseDynamicBranch on formulations/thesis-40min.toml). Only with isolate.
   std::vector<std::string> fallback_variable_selections = {"reliability-branching", "most-fractional"};
-  int num_resolve_at_node = 0;     // Bonmin's random re-solves of node NLPs (nonconvex aid)
-  bool verbose = false;            // Bonmin, Cbc and Ipopt logs on stdout
+  int num_resolve_at_node = 0;  // Bonmin's random re-solves of node NLPs (nonconvex aid)
+  bool verbose = false;         // Bonmin, Cbc and Ipopt logs on stdout
   // Run Bonmin in a forked child process: Bonmin/Cbc abort() on failed internal assertions
   // (coin-or/Bonmin#40), which then ends only the child (reported as kLimit, "Bonmin aborted").
   bool isolate = true;

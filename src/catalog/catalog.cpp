@@ -26,8 +26,9 @@ std::vector<BatteryFamily> Catalog::battery_families() const {
   for (int cells : cell_counts) {
     std::vector<PackPoint> packs;
     for (const auto& b : batteries) {
-      if (b.cells == cells) packs.push_back({b.capacity_mAh, b.mass_g, b.max_discharge_c, b.price_usd.value_or(0),
-                                                    b.burst_discharge_c.value_or(0)});
+      if (b.cells == cells)
+        packs.push_back(
+            {b.capacity_mAh, b.mass_g, b.max_discharge_c, b.price_usd.value_or(0), b.burst_discharge_c.value_or(0)});
     }
     auto family = fit_battery_family(fmt::format("lipo-{}s", cells), cells, packs,
                                      fmt::format("least-squares fit to {} packs in batteries.csv", packs.size()));

@@ -22,9 +22,9 @@ struct HELIODRONE_EXPORT Motor {
   double mass_g = 0;
   int min_cells = 0;  // LiPo cell range the maker allows
   int max_cells = 0;
-  std::optional<double> max_current_a;      // peak / max continuous current the maker states
+  std::optional<double> max_current_a;  // peak / max continuous current the maker states
   std::optional<double> max_power_w;
-  std::optional<double> resistance_ohm;     // winding resistance
+  std::optional<double> resistance_ohm;  // winding resistance
   std::optional<double> no_load_current_a;
   std::optional<double> price_usd;
   std::string source;
@@ -47,8 +47,8 @@ struct HELIODRONE_EXPORT Propeller {
 struct HELIODRONE_EXPORT ThrustPoint {
   double throttle_pct = 0;
   double thrust_g = 0;
-  double power_w = 0;                 // electrical input power
-  std::optional<double> current_a;    // when the maker gives it (else power / voltage)
+  double power_w = 0;               // electrical input power
+  std::optional<double> current_a;  // when the maker gives it (else power / voltage)
   std::optional<double> rpm;
   std::optional<double> torque_nm;
 };
@@ -72,7 +72,7 @@ struct HELIODRONE_EXPORT BatteryPack {
   int cells = 0;
   double capacity_mAh = 0;
   double mass_g = 0;
-  double max_discharge_c = 0;           // continuous
+  double max_discharge_c = 0;  // continuous
   std::optional<double> burst_discharge_c;
   std::optional<double> price_usd;
   std::string source;
@@ -82,7 +82,7 @@ struct HELIODRONE_EXPORT Esc {
   std::string id;
   std::string maker;
   std::string model;
-  double max_current_a = 0;             // continuous
+  double max_current_a = 0;  // continuous
   std::optional<double> burst_current_a;
   int min_cells = 0;
   int max_cells = 0;

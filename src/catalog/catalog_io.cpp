@@ -21,30 +21,41 @@ namespace {
 constexpr double kMinVoltsPerCell = 3.0;
 constexpr double kMaxVoltsPerCell = 4.4;
 
-const std::vector<std::string_view> kMotorColumns = {
-    "id", "maker", "model", "kv_rpm_per_v", "mass_g", "min_cells", "max_cells", "max_current_a",
-    "max_power_w", "resistance_ohm", "no_load_current_a", "price_usd", "source"};
-const std::vector<std::string_view> kMotorRequired = {"id", "maker", "model", "kv_rpm_per_v", "mass_g",
-                                                      "min_cells", "max_cells", "source"};
-const std::vector<std::string_view> kPropellerColumns = {
-    "id", "maker", "model", "diameter_in", "pitch_in", "blades", "mass_g", "max_rpm", "price_usd", "source"};
-const std::vector<std::string_view> kPropellerRequired = {"id", "maker", "model", "diameter_in",
+const std::vector<std::string_view> kMotorColumns = {"id",
+                                                     "maker",
+                                                     "model",
+                                                     "kv_rpm_per_v",
+                                                     "mass_g",
+                                                     "min_cells",
+                                                     "max_cells",
+                                                     "max_current_a",
+                                                     "max_power_w",
+                                                     "resistance_ohm",
+                                                     "no_load_current_a",
+                                                     "price_usd",
+                                                     "source"};
+const std::vector<std::string_view> kMotorRequired = {"id",     "maker",     "model",     "kv_rpm_per_v",
+                                                      "mass_g", "min_cells", "max_cells", "source"};
+const std::vector<std::string_view> kPropellerColumns = {"id",     "maker",  "model",   "diameter_in", "pitch_in",
+                                                         "blades", "mass_g", "max_rpm", "price_usd",   "source"};
+const std::vector<std::string_view> kPropellerRequired = {"id",       "maker",  "model", "diameter_in",
                                                           "pitch_in", "blades", "source"};
-const std::vector<std::string_view> kCombinationColumns = {"id", "motor_id", "propeller_id", "voltage_v",
+const std::vector<std::string_view> kCombinationColumns = {"id",    "motor_id",     "propeller_id", "voltage_v",
                                                            "cells", "max_thrust_g", "source"};
-const std::vector<std::string_view> kPointColumns = {"combination_id", "throttle_pct", "thrust_g", "power_w",
-                                                     "current_a", "rpm", "torque_nm", "source"};
-const std::vector<std::string_view> kPointRequired = {"combination_id", "throttle_pct", "thrust_g",
-                                                      "power_w", "source"};
-const std::vector<std::string_view> kBatteryColumns = {
-    "id", "maker", "model", "cells", "capacity_mAh", "mass_g", "max_discharge_c", "burst_discharge_c",
-    "price_usd", "source"};
-const std::vector<std::string_view> kBatteryRequired = {"id", "maker", "model", "cells", "capacity_mAh",
-                                                        "mass_g", "max_discharge_c", "source"};
-const std::vector<std::string_view> kEscColumns = {"id", "maker", "model", "max_current_a", "burst_current_a",
-                                                   "min_cells", "max_cells", "mass_g", "price_usd", "source"};
-const std::vector<std::string_view> kEscRequired = {"id", "maker", "model", "max_current_a", "min_cells",
-                                                    "max_cells", "mass_g", "source"};
+const std::vector<std::string_view> kPointColumns = {"combination_id", "throttle_pct", "thrust_g",  "power_w",
+                                                     "current_a",      "rpm",          "torque_nm", "source"};
+const std::vector<std::string_view> kPointRequired = {"combination_id", "throttle_pct", "thrust_g", "power_w",
+                                                      "source"};
+const std::vector<std::string_view> kBatteryColumns = {"id",           "maker",  "model",           "cells",
+                                                       "capacity_mAh", "mass_g", "max_discharge_c", "burst_discharge_c",
+                                                       "price_usd",    "source"};
+const std::vector<std::string_view> kBatteryRequired = {"id",           "maker",  "model",           "cells",
+                                                        "capacity_mAh", "mass_g", "max_discharge_c", "source"};
+const std::vector<std::string_view> kEscColumns = {
+    "id",        "maker",     "model",  "max_current_a", "burst_current_a",
+    "min_cells", "max_cells", "mass_g", "price_usd",     "source"};
+const std::vector<std::string_view> kEscRequired = {"id",        "maker",     "model",  "max_current_a",
+                                                    "min_cells", "max_cells", "mass_g", "source"};
 
 // Upper ends of each numeric column's range: a generous bound on any multirotor part (a 100 kg
 // motor, a 5 m propeller, a 10 t thrust, a 10 000 Ah pack), far beyond the shipped catalogue's
@@ -52,11 +63,16 @@ const std::vector<std::string_view> kEscRequired = {"id", "maker", "model", "max
 // models' arithmetic holds. Lower ends are 0 (exclusive for sizes, inclusive for prices).
 double column_max(std::string_view field) {
   static const std::pair<std::string_view, double> kMax[] = {
-      {"kv_rpm_per_v", 1e5},   {"mass_g", 1e6},        {"max_current_a", 1e5},   {"max_power_w", 1e7},
-      {"resistance_ohm", 100}, {"no_load_current_a", 1e3}, {"price_usd", 1e7},    {"diameter_in", 200},
-      {"pitch_in", 200},       {"max_rpm", 1e6},       {"voltage_v", 200},       {"max_thrust_g", 1e7},
-      {"thrust_g", 1e7},       {"power_w", 1e7},       {"current_a", 1e5},       {"rpm", 1e6},
-      {"torque_nm", 1e5},      {"capacity_mAh", 1e7},  {"max_discharge_c", 1000}, {"burst_discharge_c", 1000},
+      {"kv_rpm_per_v", 1e5},     {"mass_g", 1e6},
+      {"max_current_a", 1e5},    {"max_power_w", 1e7},
+      {"resistance_ohm", 100},   {"no_load_current_a", 1e3},
+      {"price_usd", 1e7},        {"diameter_in", 200},
+      {"pitch_in", 200},         {"max_rpm", 1e6},
+      {"voltage_v", 200},        {"max_thrust_g", 1e7},
+      {"thrust_g", 1e7},         {"power_w", 1e7},
+      {"current_a", 1e5},        {"rpm", 1e6},
+      {"torque_nm", 1e5},        {"capacity_mAh", 1e7},
+      {"max_discharge_c", 1000}, {"burst_discharge_c", 1000},
       {"burst_current_a", 1e5},
   };
   for (const auto& [name, max] : kMax) {
@@ -69,12 +85,18 @@ enum class Table { kMotors, kPropellers, kCombinations, kPoints, kBatteries, kEs
 
 const char* table_file(Table t) {
   switch (t) {
-    case Table::kMotors: return "motors.csv";
-    case Table::kPropellers: return "propellers.csv";
-    case Table::kCombinations: return "combinations.csv";
-    case Table::kPoints: return "combination_points.csv";
-    case Table::kBatteries: return "batteries.csv";
-    case Table::kEscs: return "escs.csv";
+    case Table::kMotors:
+      return "motors.csv";
+    case Table::kPropellers:
+      return "propellers.csv";
+    case Table::kCombinations:
+      return "combinations.csv";
+    case Table::kPoints:
+      return "combination_points.csv";
+    case Table::kBatteries:
+      return "batteries.csv";
+    case Table::kEscs:
+      return "escs.csv";
   }
   return "";
 }
@@ -99,8 +121,7 @@ class Checker {
       cells(m.min_cells, Table::kMotors, i, "min_cells");
       cells(m.max_cells, Table::kMotors, i, "max_cells");
       if (m.max_cells < m.min_cells) {
-        fail(Table::kMotors, i, "max_cells",
-             fmt::format("{} is below min_cells {}", m.max_cells, m.min_cells));
+        fail(Table::kMotors, i, "max_cells", fmt::format("{} is below min_cells {}", m.max_cells, m.min_cells));
       }
       positive(m.max_current_a, Table::kMotors, i, "max_current_a");
       positive(m.max_power_w, Table::kMotors, i, "max_power_w");
@@ -144,8 +165,8 @@ class Checker {
       double per_cell = k.voltage_v / k.cells;
       if (per_cell < kMinVoltsPerCell || per_cell > kMaxVoltsPerCell) {
         fail(Table::kCombinations, i, "voltage_v",
-             fmt::format("{} V over {} cells is {:.3g} V per cell, expected {} to {}", k.voltage_v, k.cells,
-                         per_cell, kMinVoltsPerCell, kMaxVoltsPerCell));
+             fmt::format("{} V over {} cells is {:.3g} V per cell, expected {} to {}", k.voltage_v, k.cells, per_cell,
+                         kMinVoltsPerCell, kMaxVoltsPerCell));
       }
       positive(k.max_thrust_g, Table::kCombinations, i, "max_thrust_g");
       check_points(k, i);
@@ -215,7 +236,8 @@ class Checker {
   void positive(double v, Table t, std::size_t i, std::string_view field, std::size_t point = 0) const {
     finite(v, t, i, field, point);
     if (!(v > 0)) fail(t, i, field, fmt::format("{} must be greater than 0", v), point);
-    if (v > column_max(field)) fail(t, i, field, fmt::format("{} is out of range (0, {}]", v, column_max(field)), point);
+    if (v > column_max(field))
+      fail(t, i, field, fmt::format("{} is out of range (0, {}]", v, column_max(field)), point);
   }
   void positive(const std::optional<double>& v, Table t, std::size_t i, std::string_view field,
                 std::size_t point = 0) const {
@@ -237,8 +259,8 @@ class Checker {
   void check_points(const Combination& k, std::size_t i) const {
     if (k.points.size() < 2) {
       fail(Table::kCombinations, i, "id",
-           fmt::format("combination '{}' has {} thrust point(s) in combination_points.csv, expected at least 2",
-                       k.id, k.points.size()));
+           fmt::format("combination '{}' has {} thrust point(s) in combination_points.csv, expected at least 2", k.id,
+                       k.points.size()));
     }
     double max_thrust = 0;
     for (std::size_t j = 0; j < k.points.size(); ++j) {
@@ -472,9 +494,8 @@ std::vector<std::pair<Table, std::string>> catalog_texts(const Catalog& catalog)
   write_header(out, kMotorColumns);
   for (const Motor& m : catalog.motors) {
     write_row(out, {cell(m.id), cell(m.maker), cell(m.model), num(m.kv_rpm_per_v), num(m.mass_g),
-                    std::to_string(m.min_cells), std::to_string(m.max_cells), num(m.max_current_a),
-                    num(m.max_power_w), num(m.resistance_ohm), num(m.no_load_current_a), num(m.price_usd),
-                    cell(m.source)});
+                    std::to_string(m.min_cells), std::to_string(m.max_cells), num(m.max_current_a), num(m.max_power_w),
+                    num(m.resistance_ohm), num(m.no_load_current_a), num(m.price_usd), cell(m.source)});
   }
   files.emplace_back(Table::kMotors, std::move(out));
   out.clear();
@@ -495,8 +516,8 @@ std::vector<std::pair<Table, std::string>> catalog_texts(const Catalog& catalog)
   write_header(out, kPointColumns);
   for (const Combination& k : catalog.combinations) {
     for (const ThrustPoint& p : k.points) {
-      write_row(out, {cell(k.id), num(p.throttle_pct), num(p.thrust_g), num(p.power_w), num(p.current_a),
-                      num(p.rpm), num(p.torque_nm), cell(k.source)});
+      write_row(out, {cell(k.id), num(p.throttle_pct), num(p.thrust_g), num(p.power_w), num(p.current_a), num(p.rpm),
+                      num(p.torque_nm), cell(k.source)});
     }
   }
   files.emplace_back(Table::kPoints, std::move(out));
@@ -504,8 +525,7 @@ std::vector<std::pair<Table, std::string>> catalog_texts(const Catalog& catalog)
   write_header(out, kBatteryColumns);
   for (const BatteryPack& b : catalog.batteries) {
     write_row(out, {cell(b.id), cell(b.maker), cell(b.model), std::to_string(b.cells), num(b.capacity_mAh),
-                    num(b.mass_g), num(b.max_discharge_c), num(b.burst_discharge_c), num(b.price_usd),
-                    cell(b.source)});
+                    num(b.mass_g), num(b.max_discharge_c), num(b.burst_discharge_c), num(b.price_usd), cell(b.source)});
   }
   files.emplace_back(Table::kBatteries, std::move(out));
   out.clear();
@@ -557,8 +577,8 @@ Expected<Catalog> validate_catalog(Catalog catalog) {
 }
 
 void stage_catalog(const std::string& directory, OutputFiles& out) {
-  for (Table t : {Table::kMotors, Table::kPropellers, Table::kCombinations, Table::kPoints, Table::kBatteries,
-                  Table::kEscs}) {
+  for (Table t :
+       {Table::kMotors, Table::kPropellers, Table::kCombinations, Table::kPoints, Table::kBatteries, Table::kEscs}) {
     out.stage(std::filesystem::path(join_path(directory, table_file(t))));
   }
 }

@@ -6,8 +6,8 @@
 
 #include <heliodrone/export.hpp>
 
-#include "catalog.hpp"
 #include "../core/expected.hpp"
+#include "catalog.hpp"
 
 namespace heliodrone {
 

@@ -90,7 +90,8 @@ int run_batch_command(const BatchArgs& a) {
   auto study = batch::load_study(a.study);
   if (!study) return fail(study.error(), quiet);
   o.out_dir = a.out.empty() ? "batch-" + study->name : a.out;
-  if (auto why = o.validate(); !why.empty()) return fail(Error{ErrorCode::kInvalidInput, why, {"(options)", 0, 0, ""}}, quiet);
+  if (auto why = o.validate(); !why.empty())
+    return fail(Error{ErrorCode::kInvalidInput, why, {"(options)", 0, 0, ""}}, quiet);
   auto runner = batch::CaseRunner::create(*study, o.time_limit_per_case_s);
   if (!runner) return fail(runner.error(), quiet);
 
@@ -163,8 +164,9 @@ CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {
                   "Slurm array job with --array=0-7; join the shards' folders with `batch merge`");
   add_registered(sub, "batch.time_limit_per_case_s", a->time_limit, ", replacing the study's");
   sub->add_option("--format", a->format, "summary as text or json")->check(CLI::IsMember({"text", "json"}));
-  auto* merge = sub->add_subcommand("merge", "Join the output folders of the shards of one study (each complete; together\n"
-                                             "every case exactly once) into one output folder.");
+  auto* merge = sub->add_subcommand("merge",
+                                    "Join the output folders of the shards of one study (each complete; together\n"
+                                    "every case exactly once) into one output folder.");
   merge->add_option("DIR", a->merge_dirs, "the shards' output folders")->required();
   merge->add_option("--out", a->merge_out, "output folder of the merged batch")->required();
   merge->add_option("--format", a->format, "summary as text or json")->check(CLI::IsMember({"text", "json"}));

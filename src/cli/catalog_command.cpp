@@ -16,10 +16,10 @@ namespace {
 void print_counts(const Catalog& c) {
   std::size_t points = 0;
   for (const auto& k : c.combinations) points += k.points.size();
-  std::cout << fmt::format("motors {}\npropellers {}\ncombinations {}\ncombination_points {}\nbatteries {}\n"
-                           "escs {}\n",
-                           c.motors.size(), c.propellers.size(), c.combinations.size(), points, c.batteries.size(),
-                           c.escs.size());
+  std::cout << fmt::format(
+      "motors {}\npropellers {}\ncombinations {}\ncombination_points {}\nbatteries {}\n"
+      "escs {}\n",
+      c.motors.size(), c.propellers.size(), c.combinations.size(), points, c.batteries.size(), c.escs.size());
   for (const auto& f : c.battery_families()) {
     std::cout << fmt::format("battery family {}: mass_g = {:.1f} + {:.4f} capacity_mAh ({}-{} mAh)\n", f.name,
                              f.intercept_g, f.slope_g_per_mAh, f.min_capacity_mAh, f.max_capacity_mAh);
@@ -45,12 +45,12 @@ CommandRegistration reg(50, [](CLI::App& app) -> std::function<int()> {
   synth->add_option("--motors", args->synth.motors, "Number of motors (>= 1)")->capture_default_str();
   synth->add_option("--propellers", args->synth.propellers, "Number of propellers, 10-36 in (>= 1)")
       ->capture_default_str();
-  synth->add_option("--propellers-per-motor", args->synth.propellers_per_motor,
-                    "Propellers each motor is tested with: the ones nearest its design size (>= 1)")
+  synth
+      ->add_option("--propellers-per-motor", args->synth.propellers_per_motor,
+                   "Propellers each motor is tested with: the ones nearest its design size (>= 1)")
       ->capture_default_str();
   synth->add_option("--seed", args->synth.seed, "Random seed (any 64-bit unsigned integer)")->capture_default_str();
-  synth->add_option("--cells", args->synth.cell_counts,
-                    "LiPo cell counts, one battery family each (e.g. --cells 6 12)")
+  synth->add_option("--cells", args->synth.cell_counts, "LiPo cell counts, one battery family each (e.g. --cells 6 12)")
       ->capture_default_str();
   synth->add_option("--packs", args->synth.packs_per_family, "Battery packs per cell count, distinct capacities (>= 2)")
       ->capture_default_str();
@@ -60,8 +60,9 @@ CommandRegistration reg(50, [](CLI::App& app) -> std::function<int()> {
       ->required();
 
   CLI::App* check = cat->add_subcommand(
-      "check", "Load a catalogue folder with every rule of the loader and print its counts; exit status 2 and\n"
-               "file:line:column: field: message on the first bad value, 1 when a file cannot be read");
+      "check",
+      "Load a catalogue folder with every rule of the loader and print its counts; exit status 2 and\n"
+      "file:line:column: field: message on the first bad value, 1 when a file cannot be read");
   check->add_option("DIR", args->check_dir, "Catalogue folder (holding motors.csv ... escs.csv)")->required();
 
   return [args, synth, check]() -> int {

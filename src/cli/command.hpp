@@ -23,11 +23,16 @@ inline constexpr int kExitPartial = 4;     // a result stopped before its end (t
 // The one table from how a call ended to the exit status.
 constexpr int exit_status(Outcome outcome) {
   switch (outcome) {
-    case Outcome::kDone: return kExitOk;
-    case Outcome::kPartial: return kExitPartial;
-    case Outcome::kInfeasible: return kExitInfeasible;
-    case Outcome::kInvalidInput: return kExitBadInput;
-    case Outcome::kFailed: return kExitFailure;
+    case Outcome::kDone:
+      return kExitOk;
+    case Outcome::kPartial:
+      return kExitPartial;
+    case Outcome::kInfeasible:
+      return kExitInfeasible;
+    case Outcome::kInvalidInput:
+      return kExitBadInput;
+    case Outcome::kFailed:
+      return kExitFailure;
   }
   return kExitFailure;
 }

@@ -174,7 +174,8 @@ CommandRegistration reg(20, [](CLI::App& app) -> std::function<int()> {
                   "folder for design.json, path.svg, timeline.csv, hover-time.svg and field-path.svg (gnuplot)")
       ->group(coupled);
   sub->add_flag("--no-joint", args->no_joint, "run the thesis's loop only, not the joint optimum")->group(coupled);
-  sub->add_option("--joint-objective", args->joint_objective, "what the joint optimum seeks (replaces [coupled] joint_objective)")
+  sub->add_option("--joint-objective", args->joint_objective,
+                  "what the joint optimum seeks (replaces [coupled] joint_objective)")
       ->check(CLI::IsMember(joint_objective_names()))
       ->group(coupled);
   sub->add_option("--drawing", args->drawing,

@@ -59,12 +59,12 @@ std::vector<std::string> default_arguments() {
 
 int main(int argc, char** argv) {
   using namespace heliodrone::cli;
-  CLI::App app{"heliodrone: designs multirotor drones that carry ultrasonic cleaning robots across\n"
-               "heliostat fields. Run with no arguments for the main job on the shipped formulation."};
+  CLI::App app{
+      "heliodrone: designs multirotor drones that carry ultrasonic cleaning robots across\n"
+      "heliostat fields. Run with no arguments for the main job on the shipped formulation."};
   app.require_subcommand(0, 1);
   auto& commands = registered_commands();
-  std::sort(commands.begin(), commands.end(),
-            [](const auto& a, const auto& b) { return a.order < b.order; });
+  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
   for (auto& command : commands) {
     auto before = app.get_subcommands({});

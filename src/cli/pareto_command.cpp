@@ -63,8 +63,9 @@ pareto::ObjectiveRange parse_range(const std::string& text) {
   const auto name = text.substr(0, eq);
   auto o = pareto::pareto_objective_by_name(name);
   if (!o) {
-    throw_input_error(SourcePos{"(options)", 0, 0, "--range"},
-                      fmt::format("'{}' is not an objective; the objectives are: {}", name, pareto::pareto_objective_names()));
+    throw_input_error(
+        SourcePos{"(options)", 0, 0, "--range"},
+        fmt::format("'{}' is not an objective; the objectives are: {}", name, pareto::pareto_objective_names()));
   }
   pareto::ObjectiveRange r;
   r.objective = *o;
@@ -119,7 +120,9 @@ int run_pareto_command(ParetoArgs args) {
   if (!r->call) return report_error(r->call.error());
   if (r->status() != pareto::FrontStatus::kFront) {
     // No front: say why; no files.
-    std::cout << (args.format == "json" ? r->to_json().dump(2) + "\n" : args.format == "csv" ? r->to_csv() : r->to_table());
+    std::cout << (args.format == "json"  ? r->to_json().dump(2) + "\n"
+                  : args.format == "csv" ? r->to_csv()
+                                         : r->to_table());
     std::cerr << "heliodrone: " << pareto::to_string(r->status()) << ": "
               << (r->coupled ? r->coupled_front.message : r->design.message) << "\n";
     return exit_status(r->outcome());
@@ -165,11 +168,13 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
       "front (fleet-cost, field-time, drones, devices) over every point of the joint search.\n"
       "Exit status: 0 a front, 2 bad formulation, catalogue or option (an unknown objective lists the valid\n"
       "ones), 3 infeasible (no design meets the constraints), 1 solver failure or gnuplot missing with --out.");
-  sub->add_option("FORMULATION", args->formulation, "formulation TOML file with [design] (or [field]/[path])")->required();
-  sub->add_option("--objectives", args->objectives,
-                  "two or three of: " + pareto::pareto_objective_names() +
-                      "\n(mass, empty-mass, payload in g; cost, fleet-cost in USD; flight-time in min; field-time in h;\n"
-                      "thrust-margin a ratio; drones and devices counts); sorted along the first")
+  sub->add_option("FORMULATION", args->formulation, "formulation TOML file with [design] (or [field]/[path])")
+      ->required();
+  sub->add_option(
+         "--objectives", args->objectives,
+         "two or three of: " + pareto::pareto_objective_names() +
+             "\n(mass, empty-mass, payload in g; cost, fleet-cost in USD; flight-time in min; field-time in h;\n"
+             "thrust-margin a ratio; drones and devices counts); sorted along the first")
       ->required();
   add_registered(sub, "pareto.points", args->job.front.max_points);
   add_registered(sub, "pareto.hv_tolerance", args->job.front.hv_tolerance);
@@ -180,12 +185,14 @@ CommandRegistration reg(25, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--reference", args->reference,
                   "hypervolume reference point, one value per objective in their units (default: the worst value\n"
                   "of each objective on the front, 10 % of its range beyond)");
-  sub->add_option("--set", args->sets, "KEY.PATH=VALUE: set a formulation key before reading (as for design); repeatable");
+  sub->add_option("--set", args->sets,
+                  "KEY.PATH=VALUE: set a formulation key before reading (as for design); repeatable");
   sub->add_option("--catalog", args->catalog_dir, "catalogue folder in place of the formulation's");
   add_registered(sub, "pareto.nlp", args->job.front.nlp);
   add_registered(sub, "pareto.time_limit_s", args->job.front.time_limit_s);
   add_registered(sub, "pareto.max_drones", args->max_drones);
-  sub->add_option("--out", args->out_dir, "folder for front.json, front.csv and front.svg (gnuplot; with front.dat, front.gp)");
+  sub->add_option("--out", args->out_dir,
+                  "folder for front.json, front.csv and front.svg (gnuplot; with front.dat, front.gp)");
   sub->add_option("--format", args->format, "table, json or csv")->check(CLI::IsMember({"table", "json", "csv"}));
   return [args]() {
     args->job.objectives = args->objectives;

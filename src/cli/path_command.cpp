@@ -68,9 +68,12 @@ std::pair<int, int> parse_range(const std::string& text) {
 int run(const PathOptions& o) {
   auto loaded = load_formulation(o.formulation);
   if (!loaded) throw HeliodroneError(loaded.error());
-  if (o.field_file.empty() && o.mirror_area_m2) bad_option("--mirror-area-m2", "applies to --field only; give a --field");
-  if (o.field_file.empty() && o.field_format_given) bad_option("--field-format", "applies to --field only; give a --field");
-  if (o.mirror_area_m2 && !(std::isfinite(*o.mirror_area_m2) && *o.mirror_area_m2 > 0 && *o.mirror_area_m2 <= kMaxMirrorAreaM2)) {
+  if (o.field_file.empty() && o.mirror_area_m2)
+    bad_option("--mirror-area-m2", "applies to --field only; give a --field");
+  if (o.field_file.empty() && o.field_format_given)
+    bad_option("--field-format", "applies to --field only; give a --field");
+  if (o.mirror_area_m2 &&
+      !(std::isfinite(*o.mirror_area_m2) && *o.mirror_area_m2 > 0 && *o.mirror_area_m2 <= kMaxMirrorAreaM2)) {
     bad_option("--mirror-area-m2", fmt::format("{} must be in (0, {:g}] m^2", *o.mirror_area_m2, kMaxMirrorAreaM2));
   }
   if (o.water_l && !(std::isfinite(*o.water_l) && *o.water_l > 0 && *o.water_l <= 100)) {
@@ -80,7 +83,8 @@ int run(const PathOptions& o) {
     bad_option(o.svg_file.empty() ? "--timeline" : "--svg", "draws one run; --sweep-devices makes several");
   }
   if (!o.svg_file.empty() && !o.timeline_file.empty() &&
-      std::filesystem::absolute(o.svg_file).lexically_normal() == std::filesystem::absolute(o.timeline_file).lexically_normal()) {
+      std::filesystem::absolute(o.svg_file).lexically_normal() ==
+          std::filesystem::absolute(o.timeline_file).lexically_normal()) {
     bad_option("--timeline", "is the same file as --svg");
   }
   // Output files are reserved before the work (a folder that cannot be written is refused now)
@@ -155,11 +159,13 @@ CommandRegistration reg(40, [](CLI::App& app) -> std::function<int()> {
                   "heliostats, every leg below), summary, or full (every leg, however many)")
       ->check(CLI::IsMember({"auto", "summary", "full"}));
   sub->add_option("--timeline", o->timeline_file, "write every event as CSV (time, drone, event, leg, device, ...)");
-  sub->add_option("--field", o->field_file,
-                  "import a layout file in place of the formulation's field (csv id,x,y[,z]; SolarPILOT\n"
-                  "export; SAM x,y); the tower and station are at the origin unless a '# tower,X,Y' line says otherwise");
-  auto* field_format = sub->add_option("--field-format", o->field_format, "format of --field: auto (default), csv, solarpilot, sam")
-      ->check(CLI::IsMember({"auto", "csv", "solarpilot", "sam"}));
+  sub->add_option(
+      "--field", o->field_file,
+      "import a layout file in place of the formulation's field (csv id,x,y[,z]; SolarPILOT\n"
+      "export; SAM x,y); the tower and station are at the origin unless a '# tower,X,Y' line says otherwise");
+  auto* field_format =
+      sub->add_option("--field-format", o->field_format, "format of --field: auto (default), csv, solarpilot, sam")
+          ->check(CLI::IsMember({"auto", "csv", "solarpilot", "sam"}));
   sub->add_option("--mirror-area-m2", o->mirror_area_m2,
                   "mirror area of each imported heliostat (default: the formulation's mirror_area_m2)");
   sub->add_option("--sweep-devices", o->sweep,

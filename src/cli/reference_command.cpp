@@ -3,8 +3,8 @@
 // of docs/reference.md.
 #include <iostream>
 
-#include "cli/command.hpp"
 #include "batch/study_keys.hpp"
+#include "cli/command.hpp"
 
 namespace heliodrone::cli {
 namespace {

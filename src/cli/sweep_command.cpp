@@ -60,8 +60,7 @@ CommandRegistration reg(10, [](CLI::App& app) -> std::function<int()> {
       "drawn from the battery, feasible means both the 2:1 thrust and the 1.5x battery-current checks\n"
       "pass. Targets that no capacity reaches are listed as unreachable and explained on stderr.\n"
       "Exit status: 0 done, 1 a file that cannot be read, 2 bad formulation, catalogue or option.");
-  sub->add_option("FORMULATION", options->formulation, "formulation TOML file with a [sweep] section")
-      ->required();
+  sub->add_option("FORMULATION", options->formulation, "formulation TOML file with a [sweep] section")->required();
   sub->add_option("--targets", options->targets,
                   "target hover times in minutes, comma-separated (e.g. 30,35,40); replaces the\n"
                   "formulation's [sweep] targets_min")

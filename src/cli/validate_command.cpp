@@ -1,11 +1,11 @@
 // heliodrone validate: the propulsion models against the catalogue's thrust tables, and the
 // hover-time prediction against published aircraft (src/validation/).
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -115,7 +115,8 @@ int run_tables(const ValidateOptions& o) {
       mj["name"] = m.name;
       mj["median_abs_power_error"] = m.all.median_abs_power_error;
       mj["p90_abs_power_error"] = m.all.p90_abs_power_error;
-      mj["median_abs_rpm_error"] = m.all.median_abs_rpm_error ? nlohmann::ordered_json(*m.all.median_abs_rpm_error) : nullptr;
+      mj["median_abs_rpm_error"] =
+          m.all.median_abs_rpm_error ? nlohmann::ordered_json(*m.all.median_abs_rpm_error) : nullptr;
       mj["max_abs_power_error"] = m.all.max_abs_power_error;
       mj["median_power_error"] = m.all.median_power_error;
       mj["points"] = m.all.points;
@@ -134,10 +135,11 @@ int run_tables(const ValidateOptions& o) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("{} thrust tables, {} points in the hover band ({:.0f}-{:.0f} % of each table's maximum "
-                           "thrust)\nerror = predicted / measured - 1 of battery-side power (rpm where the table has "
-                           "it)\n\n",
-                           r->combinations, r->points, 100 * vo.fit.hover_band_min, 100 * vo.fit.hover_band_max);
+  std::cout << fmt::format(
+      "{} thrust tables, {} points in the hover band ({:.0f}-{:.0f} % of each table's maximum "
+      "thrust)\nerror = predicted / measured - 1 of battery-side power (rpm where the table has "
+      "it)\n\n",
+      r->combinations, r->points, 100 * vo.fit.hover_band_min, 100 * vo.fit.hover_band_max);
   for (const auto& m : r->models) {
     std::cout << fmt::format("{}: {}\n", m.name, m.description);
     std::cout << fmt::format("  {:<22} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "", "points", "median|e|", "p90|e|",
@@ -152,16 +154,17 @@ int run_tables(const ValidateOptions& o) {
   std::cout << "propeller classes fitted on every table" << (apc.empty() ? "" : " and the APC data")
             << " (static, at pitch/diameter 0.33):\n";
   for (const auto& c : classes) {
-    std::cout << fmt::format("  {:<22} {:>4} samples, {:>4.1f}-{:<4.1f} in: at {:.1f} in Ct {:.4f}, Cp {:.4f}, FM {:.2f}\n",
-                             c["class"].get<std::string>(), c["samples"].get<int>(), c["diameter_range_in"][0].get<double>(),
-                             c["diameter_range_in"][1].get<double>(), c["at_diameter_in"].get<double>(),
-                             c["ct_at_pitch_ratio_0.33"].get<double>(), c["cp_at_pitch_ratio_0.33"].get<double>(),
-                             c["figure_of_merit"].get<double>());
+    std::cout << fmt::format(
+        "  {:<22} {:>4} samples, {:>4.1f}-{:<4.1f} in: at {:.1f} in Ct {:.4f}, Cp {:.4f}, FM {:.2f}\n",
+        c["class"].get<std::string>(), c["samples"].get<int>(), c["diameter_range_in"][0].get<double>(),
+        c["diameter_range_in"][1].get<double>(), c["at_diameter_in"].get<double>(),
+        c["ct_at_pitch_ratio_0.33"].get<double>(), c["cp_at_pitch_ratio_0.33"].get<double>(),
+        c["figure_of_merit"].get<double>());
   }
-  std::cout << fmt::format("motor loss law (motors without a stated R or I0): Kt I0 = ({:.4f} + {:.2e} omega) N m/kg x "
-                           "mass, R = {:.2f} Kt^2 / mass\n",
-                           full->loss.friction_nm_per_kg, full->loss.friction_nm_s_per_kg,
-                           full->loss.resistance_ohm_kg_a2_per_nm2);
+  std::cout << fmt::format(
+      "motor loss law (motors without a stated R or I0): Kt I0 = ({:.4f} + {:.2e} omega) N m/kg x "
+      "mass, R = {:.2f} Kt^2 / mass\n",
+      full->loss.friction_nm_per_kg, full->loss.friction_nm_s_per_kg, full->loss.resistance_ohm_kg_a2_per_nm2);
   for (const auto& n : notes) std::cerr << "note: " << n << "\n";
   return kExitOk;
 }
@@ -254,12 +257,12 @@ CommandRegistration reg(60, [](CLI::App& app) -> std::function<int()> {
       "error|, overall, by motor maker and by propeller-size band. JSON: models [{name,\n"
       "median_abs_power_error, p90_abs_power_error, median_abs_rpm_error, ...}] as fractions.");
   common(tables);
-  auto* flights = v->add_subcommand(
-      "flights",
-      "Predicted hover time of each row of FILE.csv (the format of\n"
-      "../shared/validation/dji-payload-flight-time.csv) under each model, its error against the\n"
-      "published time, and the median and p90. JSON: rows [{product, takeoff_mass_g, published_min,\n"
-      "predicted_min, error}], median_abs_error (default model) and models [...] for each model.");
+  auto* flights =
+      v->add_subcommand("flights",
+                        "Predicted hover time of each row of FILE.csv (the format of\n"
+                        "../shared/validation/dji-payload-flight-time.csv) under each model, its error against the\n"
+                        "published time, and the median and p90. JSON: rows [{product, takeoff_mass_g, published_min,\n"
+                        "predicted_min, error}], median_abs_error (default model) and models [...] for each model.");
   flights->add_option("FILE", o->flights_file, "CSV of published aircraft")->required();
   common(flights);
   return [o, tables, flights]() {

@@ -52,8 +52,7 @@ std::vector<RawRecord> split_records(std::string_view text, const std::string& f
     for (;;) {
       if (i >= text.size()) {
         if (in_quotes) {
-          throw_input_error(SourcePos{file, rec.line, cell_column, ""},
-                            "unterminated quoted field");
+          throw_input_error(SourcePos{file, rec.line, cell_column, ""}, "unterminated quoted field");
         }
         rec.cells.push_back(was_quoted ? cell : std::string(trim(cell)));
         rec.columns.push_back(cell_column);
@@ -164,9 +163,8 @@ CsvTable CsvTable::parse(std::string_view text, const std::string& file) {
   for (std::size_t r = 1; r < records.size(); ++r) {
     auto& rec = records[r];
     if (rec.cells.size() != table.header_.size()) {
-      throw_input_error(SourcePos{file, rec.line, 1, ""},
-                        fmt::format("expected {} fields as in the header, found {}",
-                                    table.header_.size(), rec.cells.size()));
+      throw_input_error(SourcePos{file, rec.line, 1, ""}, fmt::format("expected {} fields as in the header, found {}",
+                                                                      table.header_.size(), rec.cells.size()));
     }
     CsvRow row;
     row.line_ = rec.line;
@@ -188,8 +186,7 @@ std::optional<std::size_t> CsvTable::column(std::string_view name) const {
 void CsvTable::require_columns(const std::vector<std::string_view>& names) const {
   for (auto name : names) {
     if (!column(name)) {
-      throw_input_error(SourcePos{file_, header_line_, 0, std::string(name)},
-                        "missing column in the header");
+      throw_input_error(SourcePos{file_, header_line_, 0, std::string(name)}, "missing column in the header");
     }
   }
 }
@@ -201,8 +198,7 @@ void CsvTable::reject_unknown_columns(const std::vector<std::string_view>& known
     if (!found) {
       std::string list;
       for (auto k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw_input_error(SourcePos{file_, header_line_, 0, name},
-                        "unknown column; expected one of: " + list);
+      throw_input_error(SourcePos{file_, header_line_, 0, name}, "unknown column; expected one of: " + list);
     }
   }
 }

@@ -54,18 +54,40 @@ Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
   for (int i = 0; i < N; ++i) r.d[i] = (a.d[i] * b.v - a.v * b.d[i]) / (b.v * b.v);
   return r;
 }
-template <int N> Dual<N> operator+(const Dual<N>& a, double b) { return a + Dual<N>(b); }
-template <int N> Dual<N> operator+(double a, const Dual<N>& b) { return Dual<N>(a) + b; }
-template <int N> Dual<N> operator-(const Dual<N>& a, double b) { return a - Dual<N>(b); }
-template <int N> Dual<N> operator-(double a, const Dual<N>& b) { return Dual<N>(a) - b; }
-template <int N> Dual<N> operator*(const Dual<N>& a, double b) {
+template <int N>
+Dual<N> operator+(const Dual<N>& a, double b) {
+  return a + Dual<N>(b);
+}
+template <int N>
+Dual<N> operator+(double a, const Dual<N>& b) {
+  return Dual<N>(a) + b;
+}
+template <int N>
+Dual<N> operator-(const Dual<N>& a, double b) {
+  return a - Dual<N>(b);
+}
+template <int N>
+Dual<N> operator-(double a, const Dual<N>& b) {
+  return Dual<N>(a) - b;
+}
+template <int N>
+Dual<N> operator*(const Dual<N>& a, double b) {
   Dual<N> r(a.v * b);
   for (int i = 0; i < N; ++i) r.d[i] = a.d[i] * b;
   return r;
 }
-template <int N> Dual<N> operator*(double a, const Dual<N>& b) { return b * a; }
-template <int N> Dual<N> operator/(const Dual<N>& a, double b) { return a * (1.0 / b); }
-template <int N> Dual<N> operator/(double a, const Dual<N>& b) { return Dual<N>(a) / b; }
+template <int N>
+Dual<N> operator*(double a, const Dual<N>& b) {
+  return b * a;
+}
+template <int N>
+Dual<N> operator/(const Dual<N>& a, double b) {
+  return a * (1.0 / b);
+}
+template <int N>
+Dual<N> operator/(double a, const Dual<N>& b) {
+  return Dual<N>(a) / b;
+}
 
 template <int N>
 Dual<N> chain(const Dual<N>& a, double value, double derivative) {
@@ -92,8 +114,14 @@ Dual<N> log(const Dual<N>& a) {
   return chain(a, std::log(a.v), 1.0 / a.v);
 }
 
-template <int N> bool operator<(const Dual<N>& a, const Dual<N>& b) { return a.v < b.v; }
-template <int N> bool operator>(const Dual<N>& a, const Dual<N>& b) { return a.v > b.v; }
+template <int N>
+bool operator<(const Dual<N>& a, const Dual<N>& b) {
+  return a.v < b.v;
+}
+template <int N>
+bool operator>(const Dual<N>& a, const Dual<N>& b) {
+  return a.v > b.v;
+}
 
 // Value of a scalar that may be a dual number.
 inline double value_of(double x) { return x; }

@@ -71,18 +71,40 @@ Dual2<N> operator/(const Dual2<N>& a, const Dual2<N>& b) {
   const double inv = 1.0 / b.v;
   return a * chain2(b, inv, -inv * inv, 2.0 * inv * inv * inv);
 }
-template <int N> Dual2<N> operator+(const Dual2<N>& a, double b) {
+template <int N>
+Dual2<N> operator+(const Dual2<N>& a, double b) {
   Dual2<N> r = a;
   r.v += b;
   return r;
 }
-template <int N> Dual2<N> operator+(double a, const Dual2<N>& b) { return b + a; }
-template <int N> Dual2<N> operator-(const Dual2<N>& a, double b) { return a + (-b); }
-template <int N> Dual2<N> operator-(double a, const Dual2<N>& b) { return (-b) + a; }
-template <int N> Dual2<N> operator*(const Dual2<N>& a, double b) { return chain2(a, a.v * b, b, 0.0); }
-template <int N> Dual2<N> operator*(double a, const Dual2<N>& b) { return b * a; }
-template <int N> Dual2<N> operator/(const Dual2<N>& a, double b) { return a * (1.0 / b); }
-template <int N> Dual2<N> operator/(double a, const Dual2<N>& b) { return Dual2<N>(a) / b; }
+template <int N>
+Dual2<N> operator+(double a, const Dual2<N>& b) {
+  return b + a;
+}
+template <int N>
+Dual2<N> operator-(const Dual2<N>& a, double b) {
+  return a + (-b);
+}
+template <int N>
+Dual2<N> operator-(double a, const Dual2<N>& b) {
+  return (-b) + a;
+}
+template <int N>
+Dual2<N> operator*(const Dual2<N>& a, double b) {
+  return chain2(a, a.v * b, b, 0.0);
+}
+template <int N>
+Dual2<N> operator*(double a, const Dual2<N>& b) {
+  return b * a;
+}
+template <int N>
+Dual2<N> operator/(const Dual2<N>& a, double b) {
+  return a * (1.0 / b);
+}
+template <int N>
+Dual2<N> operator/(double a, const Dual2<N>& b) {
+  return Dual2<N>(a) / b;
+}
 
 template <int N>
 Dual2<N> sqrt(const Dual2<N>& a) {
@@ -103,8 +125,14 @@ Dual2<N> log(const Dual2<N>& a) {
   return chain2(a, std::log(a.v), 1.0 / a.v, -1.0 / (a.v * a.v));
 }
 
-template <int N> bool operator<(const Dual2<N>& a, const Dual2<N>& b) { return a.v < b.v; }
-template <int N> bool operator>(const Dual2<N>& a, const Dual2<N>& b) { return a.v > b.v; }
+template <int N>
+bool operator<(const Dual2<N>& a, const Dual2<N>& b) {
+  return a.v < b.v;
+}
+template <int N>
+bool operator>(const Dual2<N>& a, const Dual2<N>& b) {
+  return a.v > b.v;
+}
 
 template <int N>
 double value_of(const Dual2<N>& x) {

@@ -9,12 +9,12 @@
 namespace heliodrone {
 
 enum class ErrorCode {
-  kInvalidInput,  // a file or value broke a rule; `where` names it
-  kIo,            // a file could not be read or written
-  kInfeasible,    // the problem has no solution (not a failure of the call)
-  kSolverFailure, // a numerical solver could not finish
-  kUnavailable,   // asked for something this build leaves out (e.g. the Bonmin solver)
-  kInternal,      // a bug
+  kInvalidInput,   // a file or value broke a rule; `where` names it
+  kIo,             // a file could not be read or written
+  kInfeasible,     // the problem has no solution (not a failure of the call)
+  kSolverFailure,  // a numerical solver could not finish
+  kUnavailable,    // asked for something this build leaves out (e.g. the Bonmin solver)
+  kInternal,       // a bug
 };
 
 HELIODRONE_EXPORT const char* to_string(ErrorCode code);

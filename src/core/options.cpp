@@ -68,8 +68,7 @@ const std::vector<OptionRecord>& records() {
            "wall-clock limit [s] of a design front (a front it stops is partial, exit status 4)"),
       real("pareto.active_tolerance", "", Range::closed(0, 0.5), "0.001",
            "constraint activity in the points' design records"),
-      integer("pareto.max_drones", "--max-drones", 1, 1000, "[coupled] max_drones",
-              "coupled fronts: drones available"),
+      integer("pareto.max_drones", "--max-drones", 1, 1000, "[coupled] max_drones", "coupled fronts: drones available"),
       // Sensitivity studies (heliodrone sensitivity; sensitivity::StudyOptions).
       choice("sensitivity.nlp", "--nlp", {"ipopt", "nlopt"}, "ipopt",
              "solver of the continuous problem for the multipliers: ipopt, or nlopt (least-squares multipliers "
@@ -141,8 +140,8 @@ std::string check_option(std::string_view id, double value) {
   if (r.type == OptionType::kChoice) throw std::logic_error(fmt::format("option '{}' takes a name", id));
   const bool whole = r.type != OptionType::kInteger || std::floor(value) == value;
   if (r.range.contains(value) && whole) return "";
-  return fmt::format("{} = {}: must be {}{}", r.name(), value, r.type == OptionType::kInteger ? "an integer from " : "in ",
-                     r.allowed_text());
+  return fmt::format("{} = {}: must be {}{}", r.name(), value,
+                     r.type == OptionType::kInteger ? "an integer from " : "in ", r.allowed_text());
 }
 
 std::string check_option(std::string_view id, std::string_view value) {
@@ -165,7 +164,8 @@ std::string options_reference_markdown() {
     const auto j = r.id.substr(0, r.id.find('.'));
     if (j != job) {
       job = j;
-      out += fmt::format("\n## {}\n\n| option | flag | allowed | default | meaning |\n| --- | --- | --- | --- | --- |\n", job);
+      out += fmt::format(
+          "\n## {}\n\n| option | flag | allowed | default | meaning |\n| --- | --- | --- | --- | --- |\n", job);
     }
     out += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.name(), r.flag.empty() ? "" : fmt::format("`{}`", r.flag),
                        r.allowed_text(), r.default_text, r.doc);

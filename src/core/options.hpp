@@ -20,18 +20,18 @@ namespace heliodrone {
 enum class OptionType { kInteger, kReal, kChoice };
 
 struct HELIODRONE_EXPORT OptionRecord {
-  std::string_view id;     // "design.nlp": the job it belongs to and its name
-  std::string_view flag;   // "--nlp" on that job's command ("" when the command line has none)
+  std::string_view id;    // "design.nlp": the job it belongs to and its name
+  std::string_view flag;  // "--nlp" on that job's command ("" when the command line has none)
   OptionType type = OptionType::kReal;
-  Range range;             // kInteger, kReal
+  Range range;  // kInteger, kReal
   // kChoice: the values accepted; one ending in '*' accepts any value with that prefix
   // ("nlopt-*": an NLopt algorithm by name).
   std::vector<std::string_view> choices;
   std::string_view default_text;  // as a user would write it
   std::string_view doc;
 
-  std::string_view name() const;    // the part after the job: "nlp"
-  std::string allowed_text() const; // "[0, 1)", "ipopt, nlopt or none"
+  std::string_view name() const;     // the part after the job: "nlp"
+  std::string allowed_text() const;  // "[0, 1)", "ipopt, nlopt or none"
   // The help text of its flag: the doc (then `more`) and the default.
   std::string help(const std::string& more = "") const;
 };

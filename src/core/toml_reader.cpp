@@ -15,22 +15,31 @@ namespace {
 
 SourcePos pos_of(const std::string& file, const toml::node& node, std::string field) {
   const auto& src = node.source();
-  return SourcePos{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
-                   std::move(field)};
+  return SourcePos{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column), std::move(field)};
 }
 
 const char* type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -69,15 +78,14 @@ TomlDocument TomlDocument::parse(std::string_view text, const std::string& file,
     doc.shared_->root = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
-    throw_input_error(SourcePos{file, static_cast<int>(src.begin.line),
-                                static_cast<int>(src.begin.column), ""},
+    throw_input_error(SourcePos{file, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column), ""},
                       fmt::format("not valid TOML: {}", e.description()));
   }
   return doc;
 }
 
 std::shared_ptr<std::set<std::string>> detail::TomlShared::register_view(const toml::table* table,
-                                                                        const std::string& path) {
+                                                                         const std::string& path) {
   for (auto& view : views) {
     if (view.table == table) return view.used;
   }
@@ -175,17 +183,16 @@ void TomlDocument::finish() const {
         consider(*view.used);
         if (auto it = shared_->asked.find(view.table); it != shared_->asked.end()) consider(it->second);
         if (!nearest.empty()) message += fmt::format(" (did you mean '{}'?)", nearest);
-        throw_input_error(shared_->overridden.count(path) ? SourcePos{"(override)", 0, 0, path}
-                                                          : pos_of(shared_->file, node, path),
-                          message);
+        throw_input_error(
+            shared_->overridden.count(path) ? SourcePos{"(override)", 0, 0, path} : pos_of(shared_->file, node, path),
+            message);
       }
     }
   }
 }
 
 TomlTable::TomlTable(std::shared_ptr<detail::TomlShared> shared, const toml::table* table, std::string path)
-    : shared_(std::move(shared)), table_(table), path_(std::move(path)),
-      used_(shared_->register_view(table, path_)) {}
+    : shared_(std::move(shared)), table_(table), path_(std::move(path)), used_(shared_->register_view(table, path_)) {}
 
 std::string TomlTable::key_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -202,9 +209,9 @@ void TomlTable::check_documented(std::string_view key, const Range* range) const
   const std::string path = normalise_path(key_path(key));
   const auto rule = shared_->registry(path);
   if (!rule) {
-    throw HeliodroneError(Error{ErrorCode::kInternal,
-                                fmt::format("the reader asked for '{}', which the key reference does not document", path),
-                                SourcePos{shared_->file, 0, 0, path}});
+    throw HeliodroneError(Error{
+        ErrorCode::kInternal, fmt::format("the reader asked for '{}', which the key reference does not document", path),
+        SourcePos{shared_->file, 0, 0, path}});
   }
   if (range && rule->range && !(*rule->range == *range)) {
     throw HeliodroneError(Error{ErrorCode::kInternal,
@@ -235,9 +242,7 @@ SourcePos TomlTable::pos(std::string_view key) const {
   return pos_of(shared_->file, *table_, key_path(key));
 }
 
-void TomlTable::fail(std::string_view key, const std::string& message) const {
-  throw_input_error(pos(key), message);
-}
+void TomlTable::fail(std::string_view key, const std::string& message) const { throw_input_error(pos(key), message); }
 
 void TomlTable::mark_known(std::string_view key) const { used_->insert(std::string(key)); }
 
@@ -251,8 +256,7 @@ double TomlTable::as_number(std::string_view key, const toml::node& node, Range 
   } else if (auto f = node.as_floating_point()) {
     v = f->get();
   } else {
-    throw_input_error(node_pos(node, key),
-                      fmt::format("expected a number, found {}", type_name(node)));
+    throw_input_error(node_pos(node, key), fmt::format("expected a number, found {}", type_name(node)));
   }
   if (!std::isfinite(v)) {
     throw_input_error(node_pos(node, key), fmt::format("{} is not a finite number", v));
@@ -355,8 +359,7 @@ std::vector<double> TomlTable::numbers(std::string_view key, Range range) const 
   return out;
 }
 
-std::vector<double> TomlTable::numbers_or(std::string_view key, std::vector<double> fallback,
-                                          Range range) const {
+std::vector<double> TomlTable::numbers_or(std::string_view key, std::vector<double> fallback, Range range) const {
   if (!table_->contains(key)) {
     mark_known(key);
     check_documented(key, &range);
@@ -366,8 +369,8 @@ std::vector<double> TomlTable::numbers_or(std::string_view key, std::vector<doub
   return numbers(key, range);
 }
 
-std::vector<long long> TomlTable::integers_or(std::string_view key, std::vector<long long> fallback,
-                                              long long lo, long long hi) const {
+std::vector<long long> TomlTable::integers_or(std::string_view key, std::vector<long long> fallback, long long lo,
+                                              long long hi) const {
   const auto* node = get(key);
   if (!node) {
     record_default(key, fmt::format("[{}]", fmt::join(fallback, ", ")));
@@ -379,20 +382,17 @@ std::vector<long long> TomlTable::integers_or(std::string_view key, std::vector<
   for (const auto& item : *arr) {
     auto i = item.as_integer();
     if (!i) {
-      throw_input_error(node_pos(item, key),
-                        fmt::format("expected an integer, found {}", type_name(item)));
+      throw_input_error(node_pos(item, key), fmt::format("expected an integer, found {}", type_name(item)));
     }
     if (i->get() < lo || i->get() > hi) {
-      throw_input_error(node_pos(item, key),
-                        fmt::format("{} is out of range, must be in [{}, {}]", i->get(), lo, hi));
+      throw_input_error(node_pos(item, key), fmt::format("{} is out of range, must be in [{}, {}]", i->get(), lo, hi));
     }
     out.push_back(i->get());
   }
   return out;
 }
 
-std::vector<std::string> TomlTable::strings_or(std::string_view key,
-                                               std::vector<std::string> fallback) const {
+std::vector<std::string> TomlTable::strings_or(std::string_view key, std::vector<std::string> fallback) const {
   const auto* node = get(key);
   if (!node) {
     std::vector<std::string> quoted;
@@ -406,8 +406,7 @@ std::vector<std::string> TomlTable::strings_or(std::string_view key,
   for (const auto& item : *arr) {
     auto s = item.as_string();
     if (!s) {
-      throw_input_error(node_pos(item, key),
-                        fmt::format("expected a string, found {}", type_name(item)));
+      throw_input_error(node_pos(item, key), fmt::format("expected a string, found {}", type_name(item)));
     }
     out.push_back(s->get());
   }
@@ -453,8 +452,7 @@ std::vector<TomlTable> TomlTable::array_of_tables(std::string_view key) const {
   for (const auto& item : *arr) {
     const auto* t = item.as_table();
     if (!t) {
-      throw_input_error(node_pos(item, key),
-                        fmt::format("expected a table, found {}", type_name(item)));
+      throw_input_error(node_pos(item, key), fmt::format("expected a table, found {}", type_name(item)));
     }
     out.push_back(TomlTable(shared_, t, fmt::format("{}[{}]", key_path(key), i++)));
   }

@@ -53,7 +53,7 @@ struct TomlShared {
   std::shared_ptr<std::set<std::string>> register_view(const toml::table* table, const std::string& path);
   KeyRegistry registry;
   std::vector<DefaultUsed> defaults;
-  std::set<std::string> overridden;              // key paths set by overrides
+  std::set<std::string> overridden;                        // key paths set by overrides
   std::vector<std::unique_ptr<toml::table>> empty_tables;  // table_or_empty's stand-ins
 };
 }  // namespace detail
@@ -79,14 +79,12 @@ class TomlTable {
   std::string string(std::string_view key) const;
   std::string string_or(std::string_view key, std::string fallback) const;
   // A string that must be one of `allowed`.
-  std::string choice_or(std::string_view key, std::string fallback,
-                        const std::vector<std::string>& allowed) const;
+  std::string choice_or(std::string_view key, std::string fallback, const std::vector<std::string>& allowed) const;
 
   std::vector<double> numbers(std::string_view key, Range range = Range::any()) const;
-  std::vector<double> numbers_or(std::string_view key, std::vector<double> fallback,
-                                 Range range = Range::any()) const;
-  std::vector<long long> integers_or(std::string_view key, std::vector<long long> fallback,
-                                     long long lo, long long hi) const;
+  std::vector<double> numbers_or(std::string_view key, std::vector<double> fallback, Range range = Range::any()) const;
+  std::vector<long long> integers_or(std::string_view key, std::vector<long long> fallback, long long lo,
+                                     long long hi) const;
   std::vector<std::string> strings_or(std::string_view key, std::vector<std::string> fallback) const;
 
   // Sub-tables. `table` throws when absent; `optional_table` returns nullopt; `table_or_empty`

@@ -14,7 +14,6 @@ namespace {
 
 long long key_of(double v) { return std::llround(v * 1e6); }
 
-
 [[noreturn]] void infeasible(const std::string& message) {
   throw HeliodroneError(Error{ErrorCode::kInfeasible, message, SourcePos{}});
 }
@@ -29,14 +28,22 @@ std::string hm(double seconds) {
 
 const char* to_string(PointFailure f) {
   switch (f) {
-    case PointFailure::kNone: return "none";
-    case PointFailure::kWater: return "water";
-    case PointFailure::kNoDrone: return "no-drone";
-    case PointFailure::kPath: return "path";
-    case PointFailure::kCycles: return "cycles";
-    case PointFailure::kDrones: return "drones";
-    case PointFailure::kBuffer: return "buffer";
-    case PointFailure::kLegs: return "legs";
+    case PointFailure::kNone:
+      return "none";
+    case PointFailure::kWater:
+      return "water";
+    case PointFailure::kNoDrone:
+      return "no-drone";
+    case PointFailure::kPath:
+      return "path";
+    case PointFailure::kCycles:
+      return "cycles";
+    case PointFailure::kDrones:
+      return "drones";
+    case PointFailure::kBuffer:
+      return "buffer";
+    case PointFailure::kLegs:
+      return "legs";
   }
   return "?";
 }
@@ -109,10 +116,10 @@ CoupledEvaluator::LegFactors CoupledEvaluator::leg_factors(const DroneDesign* dr
     auto r = leg_power_factors(mass_kg, drone->rotors, units::inch_to_m(drone->diameter_in), air.air_density_kg_m3,
                                hover_w, air.drive_efficiency, drag, path_.speed_m_s, climb_rate);
     if (!r) {
-      throw HeliodroneError(Error{ErrorCode::kInfeasible,
-                                  fmt::format("{}: its legs at {:g} m/s: {}", drone->label, path_.speed_m_s,
-                                              r.error().message),
-                                  {}});
+      throw HeliodroneError(
+          Error{ErrorCode::kInfeasible,
+                fmt::format("{}: its legs at {:g} m/s: {}", drone->label, path_.speed_m_s, r.error().message),
+                {}});
     }
     return *r;
   };
@@ -124,12 +131,13 @@ CoupledEvaluator::LegFactors CoupledEvaluator::leg_factors(const DroneDesign* dr
 std::string CoupledEvaluator::legs_note() const {
   if (path_.energy.charge != EnergyCharge::kLegs || !path_.legs) return "";
   const auto& a = *path_.legs;
-  return fmt::format("energy = \"legs\": each designed drone's take-offs, flights and landings are charged at its own "
-                     "climb and forward-flight power (its masses, rotors, propeller and hover power; [path.legs] "
-                     "airframe {:g} m^2 at C_D {:g}, {:g} m cruise height, air {:g} kg/m^3, drive efficiency {:g}); "
-                     "its hover power without a device by m^1.5; the battery is sized on airborne time (F = A / c "
-                     "+ margin) and the charging run checks it",
-                     a.frontal_area_m2, a.drag_coefficient, a.cruise_height_m, a.air_density_kg_m3, a.drive_efficiency);
+  return fmt::format(
+      "energy = \"legs\": each designed drone's take-offs, flights and landings are charged at its own "
+      "climb and forward-flight power (its masses, rotors, propeller and hover power; [path.legs] "
+      "airframe {:g} m^2 at C_D {:g}, {:g} m cruise height, air {:g} kg/m^3, drive efficiency {:g}); "
+      "its hover power without a device by m^1.5; the battery is sized on airborne time (F = A / c "
+      "+ margin) and the charging run checks it",
+      a.frontal_area_m2, a.drag_coefficient, a.cruise_height_m, a.air_density_kg_m3, a.drive_efficiency);
 }
 
 CoupledEvaluator::LegKey CoupledEvaluator::leg_key(double flight_time_min, const DroneDesign* drone) const {
@@ -139,8 +147,8 @@ CoupledEvaluator::LegKey CoupledEvaluator::leg_key(double flight_time_min, const
   return {k(f.climb_loaded), k(f.cruise_loaded), k(f.climb_empty), k(f.cruise_empty)};
 }
 
-PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones, double flight_time_min,
-                                         int stations, const DroneDesign* drone) {
+PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones, double flight_time_min, int stations,
+                                         const DroneDesign* drone) {
   PathParams p = path_;
   p.devices = devices;
   p.water_per_device_l = water_l;
@@ -169,13 +177,13 @@ PathParams CoupledEvaluator::path_params(int devices, double water_l, int drones
                                          const DroneDesign* drone) {
   const auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)));
   const auto it = remembered_.find(key);
-  return path_params(devices, water_l, drones, flight_time_min, it != remembered_.end() ? it->second : path_.station_count,
-                     drone);
+  return path_params(devices, water_l, drones, flight_time_min,
+                     it != remembered_.end() ? it->second : path_.station_count, drone);
 }
 
 void CoupledEvaluator::remember(const PointEvaluation& p) {
-  remembered_[std::make_tuple(p.devices, key_of(p.water_l), p.drones, key_of(std::max(0.0, p.design_flight_time_min)))] =
-      p.stations;
+  remembered_[std::make_tuple(p.devices, key_of(p.water_l), p.drones,
+                              key_of(std::max(0.0, p.design_flight_time_min)))] = p.stations;
 }
 
 SectorState& CoupledEvaluator::state_for(int devices, double water_l, double flight_time_min, int stations) {
@@ -194,26 +202,29 @@ SectorState& CoupledEvaluator::state_for(int devices, double water_l, double fli
 
 const PathResult& CoupledEvaluator::path_run(int devices, double water_l, int drones, double flight_time_min,
                                              int stations, const DroneDesign* drone) {
-  auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)), stations, balance_,
-                             leg_key(flight_time_min, drone));
+  auto key = std::make_tuple(devices, key_of(water_l), drones, key_of(std::max(0.0, flight_time_min)), stations,
+                             balance_, leg_key(flight_time_min, drone));
   if (auto it = runs_.find(key); it != runs_.end()) return it->second;
   ++path_runs_;
   const PathParams p = path_params(devices, water_l, drones, flight_time_min, stations, drone);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   auto r = simulate_path(field_, p, p.order, &st);
-  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
+  if (!routes_.count(stations) && !st.route.empty())
+    routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
   return runs_.emplace(key, std::move(r)).first->second;
 }
 
 const FleetSizing& CoupledEvaluator::fleet(int devices, double water_l, double flight_time_min, int stations,
                                            const DroneDesign* drone) {
   const LegKey legs = leg_key(flight_time_min, drone);
-  auto key = std::make_tuple(devices, key_of(water_l), key_of(std::max(0.0, flight_time_min)), stations, balance_, legs);
+  auto key =
+      std::make_tuple(devices, key_of(water_l), key_of(std::max(0.0, flight_time_min)), stations, balance_, legs);
   if (auto it = fleets_.find(key); it != fleets_.end()) return it->second;
   const PathParams p = path_params(devices, water_l, 1, flight_time_min, stations, drone);
   SectorState& st = state_for(devices, water_l, flight_time_min, stations);
   FleetSizing f = size_fleet(field_, p, spec_.max_drones, &st);
-  if (!routes_.count(stations) && !st.route.empty()) routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
+  if (!routes_.count(stations) && !st.route.empty())
+    routes_[stations] = SectorState{st.order, st.origin, st.route, {}, {}};
   path_runs_ += static_cast<long>(f.tried.size());
   // Every run of the search is the same as path_run's for its n: keep the one it settled on.
   if (f.drones_needed > 0) {
@@ -289,20 +300,21 @@ PointEvaluation CoupledEvaluator::evaluate(int devices, int cycles, double water
     if (pe.tank_needed_l <= one_fill_l_ + 1e-12 && one_fill_l_ > pe.min_water_l) {
       why = fmt::format("{:.3f} L per device is less than one fill must hold ({:.3f} L)", water_l, one_fill_l_);
     } else if (max_tank_l() > 0 && pe.tank_needed_l >= max_tank_l() - 1e-12) {
-      why = fmt::format("{:.3f} L per device is less than a cycle needs ({:.3f} L per day / {} cycles + {:.2f} L "
-                        "margin = {:.3f} L), and the largest tank ({:.3f} L) is what it gets",
-                        water_l, pe.water_per_device_day_l, cycles, spec_.water_margin_l, pe.min_water_l, max_tank_l());
+      why = fmt::format(
+          "{:.3f} L per device is less than a cycle needs ({:.3f} L per day / {} cycles + {:.2f} L "
+          "margin = {:.3f} L), and the largest tank ({:.3f} L) is what it gets",
+          water_l, pe.water_per_device_day_l, cycles, spec_.water_margin_l, pe.min_water_l, max_tank_l());
     } else {
-      why = fmt::format("{:.3f} L per device is less than one cycle needs ({:.3f} L per day / {} cycles + {:.2f} L margin)",
-                        water_l, pe.water_per_device_day_l, cycles, spec_.water_margin_l);
+      why = fmt::format(
+          "{:.3f} L per device is less than one cycle needs ({:.3f} L per day / {} cycles + {:.2f} L margin)", water_l,
+          pe.water_per_device_day_l, cycles, spec_.water_margin_l);
     }
     return fail(PointFailure::kWater, why);
   }
   pe.drone = sizer_.design_for(water_l, pe.design_flight_time_min, objective);
   if (!pe.drone) {
-    return fail(PointFailure::kNoDrone,
-                fmt::format("no drone hovers {:.1f} min with one device and {:.3f} L of water", pe.design_flight_time_min,
-                            water_l));
+    return fail(PointFailure::kNoDrone, fmt::format("no drone hovers {:.1f} min with one device and {:.3f} L of water",
+                                                    pe.design_flight_time_min, water_l));
   }
   pe.flight_time_min = pe.drone->flight_time_min;
   try {
@@ -320,8 +332,8 @@ PointEvaluation CoupledEvaluator::evaluate(int devices, int cycles, double water
   pe.cycles_needed = pe.run.cycles;
   pe.drones_needed = pe.run.fits_period ? drones : 0;
   pe.field_time_s = pe.run.total_s;
-  pe.fleet_cost_usd = drones * (pe.drone->price_usd + devices * spec_.prices.device_usd) +
-                      (stations - 1) * spec_.prices.station_usd;
+  pe.fleet_cost_usd =
+      drones * (pe.drone->price_usd + devices * spec_.prices.device_usd) + (stations - 1) * spec_.prices.station_usd;
   // The period first: a fleet too small has "days" longer than a day, whose cycle counts mean
   // nothing until there are enough drones.
   if (!pe.run.fits_period) {
@@ -484,9 +496,9 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
     out.device_sweep = sweep_devices(ev.field(), ev.path_params(1, w, 1, 0, stations), 1, spec.devices_max);
     out.devices = out.device_sweep.best_devices;
     if (out.devices == 0) {
-      infeasible(fmt::format("no device count from 1 to {} keeps the {:.0f} s buffer per set (1 device leaves {:.0f} s)",
-                             spec.devices_max, base.buffer_s,
-                             out.device_sweep.rows.empty() ? 0.0 : out.device_sweep.rows.front().idle_per_set_s));
+      infeasible(fmt::format(
+          "no device count from 1 to {} keeps the {:.0f} s buffer per set (1 device leaves {:.0f} s)", spec.devices_max,
+          base.buffer_s, out.device_sweep.rows.empty() ? 0.0 : out.device_sweep.rows.front().idle_per_set_s));
     }
   }
   const int k = out.devices;
@@ -514,10 +526,10 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
       infeasible(fmt::format("flight path with {} devices and {:.3f} L per device: {}", k, w, e.error().message));
     }
     if (work_fleet->drones_needed == 0) {
-      const std::string why = fmt::format("even without a battery limit, {} drone(s) leave a sector of {} for the "
-                                          "{} days of {:g} h",
-                                          spec.max_drones, hm(work_fleet->run.total_s), base.cleaning_period_days,
-                                          base.working_hours_per_day);
+      const std::string why = fmt::format(
+          "even without a battery limit, {} drone(s) leave a sector of {} for the "
+          "{} days of {:g} h",
+          spec.max_drones, hm(work_fleet->run.total_s), base.cleaning_period_days, base.working_hours_per_day);
       if (add_station(why, rec)) {
         out.iterations.push_back(rec);
         trace.push_back(fmt::format("{} station(s)", stations));
@@ -553,12 +565,13 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
     rec.cycles = c;
     if (c > spec.max_cycles_per_day && n < spec.max_drones) {
       // Each drone flies too long a day for its battery: more drones, so each flies less.
-      const int more = std::min(spec.max_drones, std::max(n + 1, static_cast<int>(std::ceil(
-                                                                   n * static_cast<double>(c) / spec.max_cycles_per_day))));
-      rec.change = fmt::format("{} drones: {} a day per drone in flights of at most {:.1f} min is {} cycles, more than "
-                               "max_cycles_per_day = {}",
-                               more, hm(rec.airborne_per_day_s), usable_min, plan.cycles_per_day,
-                               spec.max_cycles_per_day);
+      const int more =
+          std::min(spec.max_drones,
+                   std::max(n + 1, static_cast<int>(std::ceil(n * static_cast<double>(c) / spec.max_cycles_per_day))));
+      rec.change = fmt::format(
+          "{} drones: {} a day per drone in flights of at most {:.1f} min is {} cycles, more than "
+          "max_cycles_per_day = {}",
+          more, hm(rec.airborne_per_day_s), usable_min, plan.cycles_per_day, spec.max_cycles_per_day);
       n = more;
       out.iterations.push_back(rec);
       trace.push_back(fmt::format("{:.3f} L/{} cycles/{} drone(s)/{} station(s)", w, c, n, stations));
@@ -566,10 +579,10 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
     }
     if (c > spec.max_cycles_per_day) {
       // The arithmetic the message shows adds up: cycles = ceil(daily flight / usable flight).
-      std::string msg = fmt::format("the period cannot be met: {} drone(s), each flying {} a day in flights of at most "
-                                    "{:.1f} min ({:.1f} min less the {:.0f} min take-off margin), need {} cycles a day",
-                                    n, hm(rec.airborne_per_day_s), usable_min, longest_min,
-                                    spec.takeoff_margin_min, plan.cycles_per_day);
+      std::string msg = fmt::format(
+          "the period cannot be met: {} drone(s), each flying {} a day in flights of at most "
+          "{:.1f} min ({:.1f} min less the {:.0f} min take-off margin), need {} cycles a day",
+          n, hm(rec.airborne_per_day_s), usable_min, longest_min, spec.takeoff_margin_min, plan.cycles_per_day);
       infeasible(msg + fmt::format("; max_cycles_per_day = {}", spec.max_cycles_per_day));
     }
     const double w_next = ev.water_for_cycles_l(rec.water_per_device_day_l, c);
@@ -599,8 +612,9 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
         why = fmt::format("the drones wait {} for a charger ({:.0f} % of their time; {} charger(s) a station)",
                           hm(pe.run.queue_s), 100 * pe.run.queue_s / fleet_work, base.chargers_per_station);
       } else if (charging_air_per_cycle > spec.takeoff_margin_min * 60) {
-        why = fmt::format("the flights to the charger take {:.1f} min a cycle, more than the {:.0f} min take-off margin",
-                          charging_air_per_cycle / 60, spec.takeoff_margin_min);
+        why =
+            fmt::format("the flights to the charger take {:.1f} min a cycle, more than the {:.0f} min take-off margin",
+                        charging_air_per_cycle / 60, spec.takeoff_margin_min);
       }
       if (!why.empty() && add_station(why, rec)) {
         changed = true;
@@ -609,10 +623,12 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
     }
     switch (pe.failure) {
       case PointFailure::kNone:
-      case PointFailure::kWater: break;  // the next water fixes it
+      case PointFailure::kWater:
+        break;  // the next water fixes it
       case PointFailure::kNoDrone:
       case PointFailure::kBuffer:
-      case PointFailure::kLegs: infeasible(pe.why);
+      case PointFailure::kLegs:
+        infeasible(pe.why);
       case PointFailure::kPath:
         // A relocation longer than a battery allows: a station inside the field fixes it.
         if (!add_station(pe.why, rec)) {
@@ -625,8 +641,9 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
         if (n >= spec.max_drones) {
           infeasible(fmt::format("the period cannot be met: {} (max_drones = {})", pe.why, spec.max_drones));
         }
-        n = std::min(spec.max_drones, std::max(n + 1, static_cast<int>(std::ceil(n * static_cast<double>(pe.cycles_needed) /
-                                                                                  spec.max_cycles_per_day))));
+        n = std::min(spec.max_drones,
+                     std::max(n + 1, static_cast<int>(std::ceil(n * static_cast<double>(pe.cycles_needed) /
+                                                                spec.max_cycles_per_day))));
         rec.change = fmt::format("{} drones: {}", n, pe.why);
         changed = true;
         break;
@@ -641,10 +658,10 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
           break;
         }
         if (charged->drones_needed == 0) {
-          const std::string why =
-              fmt::format("{}; with charging on a {:.0f} min battery no fleet of up to max_drones = {} meets the "
-                          "period ({}: {})",
-                          pe.why, pe.design_flight_time_min, spec.max_drones, spec.max_drones, hm(charged->run.total_s));
+          const std::string why = fmt::format(
+              "{}; with charging on a {:.0f} min battery no fleet of up to max_drones = {} meets the "
+              "period ({}: {})",
+              pe.why, pe.design_flight_time_min, spec.max_drones, spec.max_drones, hm(charged->run.total_s));
           if (!add_station(why, rec)) {
             infeasible(fmt::format("the cleaning period cannot be met: {} (max_stations = {})", why, max_stations));
           }
@@ -663,9 +680,10 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
     // kept, its tank holding more than a cycle needs.
     const bool alternating = revisited && !changed && pe.feasible && w >= w_next - spec.water_tolerance_l;
     if (alternating) {
-      out.notes.push_back(fmt::format("the loop alternated between {:.3f} L and {:.3f} L per device; kept {:.3f} L with "
-                                      "{} cycles a day (it meets the period; a cycle needs {:.3f} L)",
-                                      w, w_next, w, c, w_next));
+      out.notes.push_back(
+          fmt::format("the loop alternated between {:.3f} L and {:.3f} L per device; kept {:.3f} L with "
+                      "{} cycles a day (it meets the period; a cycle needs {:.3f} L)",
+                      w, w_next, w, c, w_next));
     }
     if (alternating || (!changed && pe.feasible && same_water && (c == prev_c || w_next == w))) {
       // The loop only ever adds drones (and stations that shorten each drone's work): fewer may
@@ -691,9 +709,10 @@ LoopResult run_coupled_loop(CoupledEvaluator& ev) {
       if (shrunk > 0) {
         n = hi;
         w = pe.water_l;
-        out.notes.push_back(fmt::format("{} drone(s) fewer than the loop reached also meet the period, each at its "
-                                        "own fixed point: {} drones, {:.3f} L, {} cycles a day",
-                                        shrunk, n, w, pe.cycles));
+        out.notes.push_back(
+            fmt::format("{} drone(s) fewer than the loop reached also meet the period, each at its "
+                        "own fixed point: {} drones, {:.3f} L, {} cycles a day",
+                        shrunk, n, w, pe.cycles));
         longest = ev.sizer().longest_flight(w);
       }
       pe.drones_needed = n;

@@ -39,10 +39,10 @@
 #include <tuple>
 #include <vector>
 
-#include "sizer.hpp"
 #include "../field/field.hpp"
 #include "../fieldsim/path_model.hpp"
 #include "../formulation/coupled_section.hpp"
+#include "sizer.hpp"
 
 namespace heliodrone {
 
@@ -57,21 +57,21 @@ struct PointEvaluation {
   double water_l = 0;
   bool feasible = false;
   PointFailure failure = PointFailure::kNone;
-  std::string why;                       // when infeasible: the rule broken, in words
-  double airborne_per_day_s = 0;         // work (step 1), the busiest drone, by the day rule
+  std::string why;                // when infeasible: the rule broken, in words
+  double airborne_per_day_s = 0;  // work (step 1), the busiest drone, by the day rule
   double water_per_device_day_l = 0;
-  double min_water_l = 0;                // water per device per day / c + margin (unrounded)
-  double tank_needed_l = 0;              // what the tank must hold: min_water_l within [one fill, largest tank]
-  double design_flight_time_min = 0;     // F
+  double min_water_l = 0;             // water per device per day / c + margin (unrounded)
+  double tank_needed_l = 0;           // what the tank must hold: min_water_l within [one fill, largest tank]
+  double design_flight_time_min = 0;  // F
   std::optional<DroneDesign> drone;
-  PathResult work;                       // step 1 (no timeline)
-  PathResult run;                        // step 4 (no timeline)
-  int cycles_needed = 0;                 // by the charging run
-  int drones_needed = 0;                 // n when the run meets the period (the fewest found by evaluate_fleet)
-  double field_time_s = 0;               // run.total_s
-  double fleet_cost_usd = 0;             // n x (drone + k x device) + (S - 1) x station
-  double flight_time_min = 0;            // the drone's hover time
-  std::vector<Point2> station_sites;     // where the S stations are
+  PathResult work;                    // step 1 (no timeline)
+  PathResult run;                     // step 4 (no timeline)
+  int cycles_needed = 0;              // by the charging run
+  int drones_needed = 0;              // n when the run meets the period (the fewest found by evaluate_fleet)
+  double field_time_s = 0;            // run.total_s
+  double fleet_cost_usd = 0;          // n x (drone + k x device) + (S - 1) x station
+  double flight_time_min = 0;         // the drone's hover time
+  std::vector<Point2> station_sites;  // where the S stations are
 };
 
 class CoupledEvaluator {
@@ -139,7 +139,8 @@ class CoupledEvaluator {
   double tank_needed_l(double water_per_day_l, int cycles) const;
   double water_for_cycles_l(double water_per_day_l, int cycles) const;
 
-  PointEvaluation evaluate(int devices, int cycles, double water_l, int drones, int stations, DesignObjective objective);
+  PointEvaluation evaluate(int devices, int cycles, double water_l, int drones, int stations,
+                           DesignObjective objective);
   PointEvaluation evaluate(int devices, int cycles, double water_l, int drones, DesignObjective objective) {
     return evaluate(devices, cycles, water_l, drones, path_.station_count, objective);
   }
@@ -183,30 +184,30 @@ class CoupledEvaluator {
 struct LoopIteration {
   int iteration = 0;
   double water_in_l = 0;
-  int drones = 0;                    // n this iteration flew
+  int drones = 0;  // n this iteration flew
   int stations = 1;
   double airborne_per_day_s = 0;
   double water_per_device_day_l = 0;
   double longest_flight_min = 0;
   int cycles = 0;
-  int cycles_by_flight = 0;          // ceil(airborne per day / usable flight per cycle)
+  int cycles_by_flight = 0;  // ceil(airborne per day / usable flight per cycle)
   double design_flight_time_min = 0;
-  std::string drone;                 // "" when none
+  std::string drone;  // "" when none
   double drone_flight_time_min = 0;
   double water_out_l = 0;
-  int cycles_run = 0;                // cycles the charging run needed
+  int cycles_run = 0;  // cycles the charging run needed
   int drones_needed = 0;
   double field_time_s = 0;
-  std::string change;                // what this iteration changed for the next ("" none)
+  std::string change;  // what this iteration changed for the next ("" none)
 };
 
 struct LoopResult {
-  int devices = 0;                   // k (given, or by the buffer rule)
-  DeviceSweep device_sweep;          // when k came from the buffer rule
+  int devices = 0;           // k (given, or by the buffer rule)
+  DeviceSweep device_sweep;  // when k came from the buffer rule
   std::vector<LoopIteration> iterations;
-  PointEvaluation design;            // the fixed point
-  std::optional<DroneDesign> longest; // the longest-flight drone at the fixed point's water
-  std::vector<std::string> notes;    // e.g. the first pass's water raised to one fill
+  PointEvaluation design;              // the fixed point
+  std::optional<DroneDesign> longest;  // the longest-flight drone at the fixed point's water
+  std::vector<std::string> notes;      // e.g. the first pass's water raised to one fill
 };
 
 // The thesis's loop. Throws HeliodroneError: kInfeasible when the period cannot be met (no drone

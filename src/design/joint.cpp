@@ -14,9 +14,12 @@ namespace heliodrone {
 
 double joint_value(JointObjective o, const PointEvaluation& p) {
   switch (o) {
-    case JointObjective::kMinFleetCost: return p.fleet_cost_usd;
-    case JointObjective::kMinFieldTime: return p.field_time_s;
-    case JointObjective::kMaxFlightTime: return p.flight_time_min;
+    case JointObjective::kMinFleetCost:
+      return p.fleet_cost_usd;
+    case JointObjective::kMinFieldTime:
+      return p.field_time_s;
+    case JointObjective::kMaxFlightTime:
+      return p.flight_time_min;
   }
   return 0;
 }
@@ -28,16 +31,18 @@ bool joint_better(JointObjective o, double a, double b) {
 
 DesignObjective drone_objective_for(JointObjective o, DesignObjective loop_objective) {
   switch (o) {
-    case JointObjective::kMinFleetCost: return DesignObjective::kMinCost;
-    case JointObjective::kMaxFlightTime: return DesignObjective::kMaxFlightTime;
-    case JointObjective::kMinFieldTime: return loop_objective;  // the drone does not change the time
+    case JointObjective::kMinFleetCost:
+      return DesignObjective::kMinCost;
+    case JointObjective::kMaxFlightTime:
+      return DesignObjective::kMaxFlightTime;
+    case JointObjective::kMinFieldTime:
+      return loop_objective;  // the drone does not change the time
   }
   return loop_objective;
 }
 
 JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
-                             const std::function<void(const JointProgress&)>& progress,
-                             const JointObserver* observer) {
+                             const std::function<void(const JointProgress&)>& progress, const JointObserver* observer) {
   const bool prune_on = !(observer && observer->evaluate_all);
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -89,15 +94,15 @@ JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
   double w_first = std::max(base.water_per_device_l, ev.one_fill_l());
   if (ev.max_tank_l() > 0) w_first = std::min(w_first, ev.max_tank_l());
   const int max_stations = std::max(spec.max_stations, base.station_count);
-  const auto sweep =
-      sweep_devices(ev.field(), ev.path_params(1, w_first, 1, 0, base.station_count), 1,
-                    std::max(spec.devices_max, spec.joint_devices.empty()
-                                                   ? 1
-                                                   : *std::max_element(spec.joint_devices.begin(), spec.joint_devices.end())));
+  const auto sweep = sweep_devices(
+      ev.field(), ev.path_params(1, w_first, 1, 0, base.station_count), 1,
+      std::max(spec.devices_max, spec.joint_devices.empty()
+                                     ? 1
+                                     : *std::max_element(spec.joint_devices.begin(), spec.joint_devices.end())));
   std::vector<int> ks;
   for (const auto& r : sweep.rows) {
-    const bool listed = spec.joint_devices.empty() ||
-                        std::find(spec.joint_devices.begin(), spec.joint_devices.end(), r.devices) != spec.joint_devices.end();
+    const bool listed = spec.joint_devices.empty() || std::find(spec.joint_devices.begin(), spec.joint_devices.end(),
+                                                                r.devices) != spec.joint_devices.end();
     if (r.keeps_buffer && listed) ks.push_back(r.devices);
   }
   std::vector<int> station_counts = spec.joint_stations;
@@ -135,10 +140,10 @@ JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
         ++out.infeasible;
         continue;
       }
-      const double charge_s = one->airborne_s * 3600.0 /
-                              (base.energy.charge_rate_c * longest_first->flight_time_min * 60.0);
-      g.drones_lb = std::max(1, std::min(spec.max_drones, static_cast<int>(std::ceil(
-                                                              (one->total_s + charge_s) / available_s - 1e-9))));
+      const double charge_s =
+          one->airborne_s * 3600.0 / (base.energy.charge_rate_c * longest_first->flight_time_min * 60.0);
+      g.drones_lb = std::max(
+          1, std::min(spec.max_drones, static_cast<int>(std::ceil((one->total_s + charge_s) / available_s - 1e-9))));
       const double days = base.cleaning_period_days;
       g.water_day_l = one->water_total_l / (g.drones_lb * static_cast<double>(k)) / days;
       g.airborne_day_s = one->airborne_s / g.drones_lb / days;
@@ -156,7 +161,9 @@ JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
           g.bound = t;
           break;
         }
-        case JointObjective::kMaxFlightTime: g.bound = longest_first->flight_time_min; break;
+        case JointObjective::kMaxFlightTime:
+          g.bound = longest_first->flight_time_min;
+          break;
       }
       groups.push_back(g);
     }
@@ -227,13 +234,11 @@ JointResult run_joint_search(CoupledEvaluator& ev, const LoopResult* loop,
   }
   if (const auto legs = ev.legs_note(); !legs.empty()) out.notes.push_back(legs);
   if (c_hi_seen > 0) {
-    out.notes.push_back(fmt::format("searched stations {}, devices {}, cycles {} to {} a day{}",
-                                    fmt::join(station_counts, ", "),
-                                    ks.empty() ? std::string("none") : fmt::format("{}", fmt::join(ks, ", ")),
-                                    c_lo_seen, c_hi_seen,
-                                    obj == JointObjective::kMinFieldTime
-                                        ? fmt::format(", {} drones", spec.max_drones)
-                                        : std::string(", the fewest drones that meet the period at each point")));
+    out.notes.push_back(fmt::format(
+        "searched stations {}, devices {}, cycles {} to {} a day{}", fmt::join(station_counts, ", "),
+        ks.empty() ? std::string("none") : fmt::format("{}", fmt::join(ks, ", ")), c_lo_seen, c_hi_seen,
+        obj == JointObjective::kMinFieldTime ? fmt::format(", {} drones", spec.max_drones)
+                                             : std::string(", the fewest drones that meet the period at each point")));
   }
   out.path_runs = ev.path_runs() - runs0;
   out.drone_solves = ev.sizer().solves() - solves0;

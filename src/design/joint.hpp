@@ -46,8 +46,8 @@ struct JointResult {
   JointObjective objective = JointObjective::kMinFleetCost;
   DesignObjective drone_objective = DesignObjective::kMinCost;  // what the sizer optimised per point
   std::optional<PointEvaluation> best;
-  double value = 0;                 // objective units (USD, s, min)
-  double loop_value = 0;            // the loop's design on the same objective (NaN without a loop)
+  double value = 0;       // objective units (USD, s, min)
+  double loop_value = 0;  // the loop's design on the same objective (NaN without a loop)
   long evaluated = 0, pruned = 0, infeasible = 0;
   long path_runs = 0, drone_solves = 0;
   double seconds = 0;

@@ -67,7 +67,8 @@ DroneDesign CatalogSizer::to_design(const bnb::Problem& pb, const bnb::DesignPoi
   const auto rec = bnb::describe_design(pb, point);
   const auto& check = rec.check;
   if (!check.ok) {
-    throw HeliodroneError(Error{ErrorCode::kInternal, "the optimiser's design does not re-check: " + check.message, {}});
+    throw HeliodroneError(
+        Error{ErrorCode::kInternal, "the optimiser's design does not re-check: " + check.message, {}});
   }
   DroneDesign d;
   d.point = point;
@@ -201,12 +202,14 @@ std::vector<HoverCurve> CatalogSizer::curves(const DroneDesign& design, double w
   add_curve(own, leaf0, true);
   if (rule) {
     auto index_of = [](const auto& items, auto pred) {
-      for (std::size_t i = 0; i < items.size(); ++i) if (pred(items[i])) return static_cast<int>(i);
+      for (std::size_t i = 0; i < items.size(); ++i)
+        if (pred(items[i])) return static_cast<int>(i);
       return -1;
     };
     bnb::Leaf leaf;
     leaf[bnb::kEscs] = index_of(rule->escs(), [&](const bnb::EscItem& e) { return e.id == esc_id; });
-    leaf[bnb::kFamilies] = index_of(rule->families(), [&](const bnb::FamilyItem& f) { return f.family.name == family; });
+    leaf[bnb::kFamilies] =
+        index_of(rule->families(), [&](const bnb::FamilyItem& f) { return f.family.name == family; });
     leaf[bnb::kRotors] = 0;
     leaf[bnb::kDevices] = 0;
     if (leaf[bnb::kEscs] >= 0 && leaf[bnb::kFamilies] >= 0) {
@@ -230,7 +233,8 @@ std::vector<HoverCurve> CatalogSizer::curves(const DroneDesign& design, double w
     }
   }
   auto diameter = [](const HoverCurve& c) { return std::stod(c.label); };
-  std::sort(out.begin(), out.end(), [&](const HoverCurve& a, const HoverCurve& b) { return diameter(a) < diameter(b); });
+  std::sort(out.begin(), out.end(),
+            [&](const HoverCurve& a, const HoverCurve& b) { return diameter(a) < diameter(b); });
   return out;
 }
 
@@ -249,8 +253,10 @@ std::string FixedMassSizer::describe() const {
 
 double FixedMassSizer::price(const SweepCase& c, double capacity_mAh) const {
   // The fixed-mass build names no catalogue parts: motor, propeller and ESC by the price rules.
-  const double per_rotor = prices_.motor_usd + propeller_price_by_diameter(c.diameter_in, prices_).usd + prices_.esc_usd;
-  return sweep_.rotors * per_rotor + battery_price_per_mAh(sweep_.battery, prices_).usd * capacity_mAh + prices_.frame_usd;
+  const double per_rotor =
+      prices_.motor_usd + propeller_price_by_diameter(c.diameter_in, prices_).usd + prices_.esc_usd;
+  return sweep_.rotors * per_rotor + battery_price_per_mAh(sweep_.battery, prices_).usd * capacity_mAh +
+         prices_.frame_usd;
 }
 
 std::optional<DroneDesign> FixedMassSizer::evaluate(std::size_t i, double capacity_mAh, double water_l) const {
@@ -263,7 +269,8 @@ std::optional<DroneDesign> FixedMassSizer::evaluate(std::size_t i, double capaci
   in.capacity_mAh = capacity_mAh;
   auto r = evaluate_hover(in, *c.propulsion, sweep_.physics);
   if (!r) return std::nullopt;
-  if (r->thrust_to_weight && !meets(Constraint::kThrustToWeight, *r->thrust_to_weight, sweep_.limits)) return std::nullopt;
+  if (r->thrust_to_weight && !meets(Constraint::kThrustToWeight, *r->thrust_to_weight, sweep_.limits))
+    return std::nullopt;
   if (!meets(Constraint::kBatteryCurrent, r->battery_current_margin, sweep_.limits)) return std::nullopt;
   DroneDesign d;
   d.case_index = static_cast<int>(i);
@@ -308,14 +315,18 @@ std::optional<DroneDesign> FixedMassSizer::longest_flight(double water_l) {
   return best;
 }
 
-std::optional<DroneDesign> FixedMassSizer::design_for(double water_l, double flight_time_min, DesignObjective objective) {
+std::optional<DroneDesign> FixedMassSizer::design_for(double water_l, double flight_time_min,
+                                                      DesignObjective objective) {
   ++solves_;
   std::optional<DroneDesign> best;
   auto better = [&](const DroneDesign& a, const DroneDesign& b) {
     switch (objective) {
-      case DesignObjective::kMinCost: return a.price_usd < b.price_usd - 1e-9;
-      case DesignObjective::kMaxFlightTime: return a.flight_time_min > b.flight_time_min + 1e-12;
-      default: return a.auw_g < b.auw_g - 1e-9;
+      case DesignObjective::kMinCost:
+        return a.price_usd < b.price_usd - 1e-9;
+      case DesignObjective::kMaxFlightTime:
+        return a.flight_time_min > b.flight_time_min + 1e-12;
+      default:
+        return a.auw_g < b.auw_g - 1e-9;
     }
   };
   for (std::size_t i = 0; i < sweep_.cases.size(); ++i) {
@@ -332,7 +343,8 @@ std::optional<DroneDesign> FixedMassSizer::design_for(double water_l, double fli
 
 double FixedMassSizer::price_lower_bound() {
   double lb = kInf;
-  for (const auto& c : sweep_.cases) lb = std::min(lb, price(c, sweep_.capacities_mAh.empty() ? 0 : sweep_.capacities_mAh.front()));
+  for (const auto& c : sweep_.cases)
+    lb = std::min(lb, price(c, sweep_.capacities_mAh.empty() ? 0 : sweep_.capacities_mAh.front()));
   return std::isfinite(lb) ? lb : 0;
 }
 
@@ -346,7 +358,8 @@ std::vector<HoverCurve> FixedMassSizer::curves(const DroneDesign& design, double
       const auto& sc = sweep_.cases[i];
       HoverInput in;
       in.rotors = sweep_.rotors;
-      in.mass_without_battery_kg = sc.mass_without_battery_kg - formulation_payload_g_ / 1000.0 + device_g_ / 1000.0 + water_l;
+      in.mass_without_battery_kg =
+          sc.mass_without_battery_kg - formulation_payload_g_ / 1000.0 + device_g_ / 1000.0 + water_l;
       in.battery = sweep_.battery;
       in.capacity_mAh = cap;
       auto r = evaluate_hover(in, *sc.propulsion, sweep_.physics);

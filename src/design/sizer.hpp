@@ -32,7 +32,7 @@ namespace heliodrone {
 
 // One drone, as the thesis's Table 4.8 describes it.
 struct DroneDesign {
-  std::string label;            // "motor + propeller, ESC, battery, n rotors"
+  std::string label;  // "motor + propeller, ESC, battery, n rotors"
   std::string motor, propeller, esc, battery;
   double diameter_in = 0, pitch_in = 0;
   int rotors = 4, cells = 12;
@@ -41,16 +41,16 @@ struct DroneDesign {
   double mass_without_payload_g = 0;  // everything but device and water
   double payload_g = 0;
   double auw_g = 0;
-  double flight_time_min = 0;   // hover, carrying the payload
-  double hover_power_w = 0;     // electrical, all motors
-  double hover_current_a = 0;   // from the battery
-  double motor_current_a = 0;   // one motor
+  double flight_time_min = 0;  // hover, carrying the payload
+  double hover_power_w = 0;    // electrical, all motors
+  double hover_current_a = 0;  // from the battery
+  double motor_current_a = 0;  // one motor
   double rpm = 0, torque_nm = 0;
-  double hover_thrust_g = 0;    // all rotors (= AUW)
-  double max_thrust_g = 0;      // all rotors at full throttle; 0 when unknown
-  double price_usd = 0;         // the price model: catalogue prices where known, [prices] rules else
+  double hover_thrust_g = 0;             // all rotors (= AUW)
+  double max_thrust_g = 0;               // all rotors at full throttle; 0 when unknown
+  double price_usd = 0;                  // the price model: catalogue prices where known, [prices] rules else
   std::vector<std::string> price_notes;  // which parts are priced by estimate
-  std::string models;           // the propulsion and battery models it was flown with
+  std::string models;                    // the propulsion and battery models it was flown with
   // With [design.constraints] min_range_km on: its range at its best-range speed into the headwind.
   std::optional<double> range_km;
   double best_range_speed_m_s = 0, range_headwind_m_s = 0;

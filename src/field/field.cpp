@@ -48,7 +48,8 @@ void validate(const HeliopodParams& p) {
           fmt::format("{} must be in [1, {}]", p.pods_per_row, kMaxHeliostats));
   require(positive_upto(p.mirror_area_m2, kMaxMirrorAreaM2), "mirror_area_m2",
           fmt::format("{} must be in (0, {:g}]", p.mirror_area_m2, kMaxMirrorAreaM2));
-  require(positive_upto(p.near_pod_side_m, kMaxPartM), "near_pod_side_m", fmt::format("must be in (0, {:g}]", kMaxPartM));
+  require(positive_upto(p.near_pod_side_m, kMaxPartM), "near_pod_side_m",
+          fmt::format("must be in (0, {:g}]", kMaxPartM));
   require(positive_upto(p.far_pod_side_m, kMaxPartM), "far_pod_side_m", fmt::format("must be in (0, {:g}]", kMaxPartM));
   require(within(p.pod_gap_m, 0, kMaxPartM), "pod_gap_m", fmt::format("must be in [0, {:g}]", kMaxPartM));
   require(positive_upto(p.first_row_distance_m, kMaxDistanceM), "first_row_distance_m",
@@ -100,12 +101,9 @@ Field generate_heliopod_field(const HeliopodParams& p) {
       Point2 v[3] = {{cx, row_y + sgn * height / 2},
                      {cx + side / 2, row_y - sgn * height / 2},
                      {cx - side / 2, row_y - sgn * height / 2}};
-      Point2 sites[6] = {v[0],
-                         {(v[0].x_m + v[1].x_m) / 2, (v[0].y_m + v[1].y_m) / 2},
-                         v[1],
-                         {(v[1].x_m + v[2].x_m) / 2, (v[1].y_m + v[2].y_m) / 2},
-                         v[2],
-                         {(v[2].x_m + v[0].x_m) / 2, (v[2].y_m + v[0].y_m) / 2}};
+      Point2 sites[6] = {v[0], {(v[0].x_m + v[1].x_m) / 2, (v[0].y_m + v[1].y_m) / 2},
+                         v[1], {(v[1].x_m + v[2].x_m) / 2, (v[1].y_m + v[2].y_m) / 2},
+                         v[2], {(v[2].x_m + v[0].x_m) / 2, (v[2].y_m + v[0].y_m) / 2}};
       const int n = std::min(p.heliostats_per_pod, left);
       bool chosen[6] = {false, false, false, false, false, false};
       for (int i = 0; i < n; ++i) chosen[kFillOrder[i]] = true;
@@ -137,15 +135,17 @@ void validate(const RadialStaggerParams& p) {
   require(within(p.heliostat_height_m, 0.01, 100), "heliostat_height_m", "must be in [0.01, 100]");
   require(positive_upto(p.mirror_area_m2, kMaxMirrorAreaM2), "mirror_area_m2",
           fmt::format("{} must be in (0, {:g}]", p.mirror_area_m2, kMaxMirrorAreaM2));
-  require(positive_upto(p.min_radius_m, kMaxDistanceM), "min_radius_m", fmt::format("must be in (0, {:g}]", kMaxDistanceM));
+  require(positive_upto(p.min_radius_m, kMaxDistanceM), "min_radius_m",
+          fmt::format("must be in (0, {:g}]", kMaxDistanceM));
   require(within(p.azimuthal_spacing_factor, 1, 100), "azimuthal_spacing_factor",
           "must be in [1, 100] (below 1 heliostats would touch)");
   require(within(p.radial_spacing_factor, 1, 100), "radial_spacing_factor", "must be in [1, 100]");
-  require(std::isfinite(p.reset_limit) && p.reset_limit > 1 && p.reset_limit <= 100, "reset_limit", "must be in (1, 100]");
+  require(std::isfinite(p.reset_limit) && p.reset_limit > 1 && p.reset_limit <= 100, "reset_limit",
+          "must be in (1, 100]");
   require(std::isfinite(p.azimuth_min_deg) && std::isfinite(p.azimuth_max_deg), "azimuth_max_deg",
           "azimuths must be finite");
-  require(p.azimuth_max_deg > p.azimuth_min_deg && p.azimuth_max_deg - p.azimuth_min_deg <= 360,
-          "azimuth_max_deg", "azimuth range must be non-empty and at most 360 degrees");
+  require(p.azimuth_max_deg > p.azimuth_min_deg && p.azimuth_max_deg - p.azimuth_min_deg <= 360, "azimuth_max_deg",
+          "azimuth range must be non-empty and at most 360 degrees");
 }
 
 Field generate_radial_stagger_field(const RadialStaggerParams& p) {
@@ -242,8 +242,9 @@ void check_field_ranges(const Field& field) {
                       kMaxCoordinateM));
   for (const auto& h : field.heliostats) {
     if (!coordinate(h.x_m) || !coordinate(h.y_m)) {
-      throw_input_error(SourcePos{"", 0, 0, "x"}, fmt::format("heliostat '{}' at ({}, {}) is out of range [-{:g}, {:g}] m",
-                                                              h.id, h.x_m, h.y_m, kMaxCoordinateM, kMaxCoordinateM));
+      throw_input_error(SourcePos{"", 0, 0, "x"},
+                        fmt::format("heliostat '{}' at ({}, {}) is out of range [-{:g}, {:g}] m", h.id, h.x_m, h.y_m,
+                                    kMaxCoordinateM, kMaxCoordinateM));
     }
     if (!(std::isfinite(h.z_m) && std::abs(h.z_m) <= kMaxElevationM)) {
       throw_input_error(SourcePos{"", 0, 0, "z"}, fmt::format("heliostat '{}': z = {} is out of range [-{:g}, {:g}] m",

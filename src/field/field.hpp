@@ -33,18 +33,18 @@ struct Heliostat {
   double y_m = 0;
   double z_m = 0;
   double area_m2 = 2.23;
-  int pod = -1;        // index of its Heliopod, -1 when the field has no pods
-  int row = -1;        // row index for row-by-row / zig-zag orders, -1 when unknown
-  double along = 0;    // position along its row (sort key for row orders)
-  std::string type;    // heliostat model from the layout's type column ("" when none)
+  int pod = -1;      // index of its Heliopod, -1 when the field has no pods
+  int row = -1;      // row index for row-by-row / zig-zag orders, -1 when unknown
+  double along = 0;  // position along its row (sort key for row orders)
+  std::string type;  // heliostat model from the layout's type column ("" when none)
   Point2 pos() const { return {x_m, y_m}; }
 };
 
 struct Field {
   std::string name;
-  Point2 tower;                       // tower base
+  Point2 tower;  // tower base
   std::vector<Heliostat> heliostats;
-  int pods = 0;                       // number of distinct pods (0: no pods); pod ids are labels
+  int pods = 0;  // number of distinct pods (0: no pods); pod ids are labels
   double total_area_m2() const;
 };
 
@@ -57,13 +57,13 @@ void check_field_ranges(const Field& field);
 // midpoints, so neighbours on a pod are side/2 apart), laid in straight rows facing the tower.
 // Alternate pods in a row point towards and away from the tower, so the triangles interleave.
 struct HeliopodParams {
-  int heliostats = 540;              // total; the last pod may hold fewer
-  int heliostats_per_pod = 6;        // 1..6
+  int heliostats = 540;        // total; the last pod may hold fewer
+  int heliostats_per_pod = 6;  // 1..6
   int pods_per_row = 10;
   double mirror_area_m2 = 2.23;
-  double near_pod_side_m = 4.6;      // pods closer to the tower than far_from_m
-  double far_pod_side_m = 6.0;       // pods at far_from_m or beyond (less blocking)
-  double far_from_m = 1e9;           // distance from the tower where far pods start
+  double near_pod_side_m = 4.6;  // pods closer to the tower than far_from_m
+  double far_pod_side_m = 6.0;   // pods at far_from_m or beyond (less blocking)
+  double far_from_m = 1e9;       // distance from the tower where far pods start
   // Gap between neighbouring pods, measured between their edges. Half the pod side gives the
   // same mirror-to-mirror spacing across pods as inside one.
   double pod_gap_m = 2.3;

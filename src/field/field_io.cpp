@@ -81,8 +81,8 @@ bool all_numeric(const std::vector<Cell>& cells) {
 double number_cell(const std::string& file, int line, const Cell& cell, const char* name) {
   if (is_null(cell.text)) throw_input_error(SourcePos{file, line, cell.column, name}, "empty cell: expected a number");
   auto v = parse_finite_double(cell.text);
-  if (!v) throw_input_error(SourcePos{file, line, cell.column, name},
-                            fmt::format("'{}' is not a finite number", cell.text));
+  if (!v)
+    throw_input_error(SourcePos{file, line, cell.column, name}, fmt::format("'{}' is not a finite number", cell.text));
   return *v;
 }
 
@@ -99,7 +99,8 @@ double bounded_cell(const std::string& file, int line, const Cell& cell, const c
 bool starts_with_ci(std::string_view s, std::string_view prefix) {
   if (s.size() < prefix.size()) return false;
   for (std::size_t i = 0; i < prefix.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(prefix[i]))) return false;
+    if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(prefix[i])))
+      return false;
   }
   return true;
 }
@@ -142,9 +143,9 @@ void check_duplicates(const Field& field, const std::vector<int>& lines, const s
         for (std::size_t j : f->second) {
           const auto& o = field.heliostats[j];
           if (std::hypot(o.x_m - h.x_m, o.y_m - h.y_m) < tol_m) {
-            throw_input_error(SourcePos{file, lines[i], 1, "x"},
-                              fmt::format("duplicate position ({}, {}) of id '{}' (line {})", h.x_m, h.y_m,
-                                          o.id, lines[j]));
+            throw_input_error(
+                SourcePos{file, lines[i], 1, "x"},
+                fmt::format("duplicate position ({}, {}) of id '{}' (line {})", h.x_m, h.y_m, o.id, lines[j]));
           }
         }
       }
@@ -223,14 +224,16 @@ Field parse_numeric_rows(std::string_view text, const std::string& file, const L
       expected = cells.size();
       bool ok = format == LayoutFormat::kSam ? expected == 2 : (expected == 4 || expected == 12 || expected == 14);
       if (!ok) {
-        throw_input_error(SourcePos{file, line.number, 1, ""},
-                          format == LayoutFormat::kSam
-                              ? fmt::format("expected 2 fields (x, y), found {}", cells.size())
-                              : fmt::format("expected 4, 12 or 14 fields of a SolarPILOT layout, found {}", cells.size()));
+        throw_input_error(
+            SourcePos{file, line.number, 1, ""},
+            format == LayoutFormat::kSam
+                ? fmt::format("expected 2 fields (x, y), found {}", cells.size())
+                : fmt::format("expected 4, 12 or 14 fields of a SolarPILOT layout, found {}", cells.size()));
       }
     } else if (cells.size() != expected) {
       throw_input_error(SourcePos{file, line.number, 1, ""},
-                        fmt::format("expected {} fields as on line {}, found {}", expected, lines.empty() ? line.number : lines.front(), cells.size()));
+                        fmt::format("expected {} fields as on line {}, found {}", expected,
+                                    lines.empty() ? line.number : lines.front(), cells.size()));
     }
     ++seq;
     int ix = 0, iy = 1, iz = -1;
@@ -268,10 +271,14 @@ Field parse_numeric_rows(std::string_view text, const std::string& file, const L
 
 const char* to_string(LayoutFormat f) {
   switch (f) {
-    case LayoutFormat::kAuto: return "auto";
-    case LayoutFormat::kCsv: return "csv";
-    case LayoutFormat::kSolarPilot: return "solarpilot";
-    case LayoutFormat::kSam: return "sam";
+    case LayoutFormat::kAuto:
+      return "auto";
+    case LayoutFormat::kCsv:
+      return "csv";
+    case LayoutFormat::kSolarPilot:
+      return "solarpilot";
+    case LayoutFormat::kSam:
+      return "sam";
   }
   return "auto";
 }
@@ -316,7 +323,7 @@ Field parse_layout(std::string_view text, const std::string& file, const LayoutI
   LayoutFormat format = options.format == LayoutFormat::kAuto ? detect_layout_format(text) : options.format;
   std::vector<int> lines;
   Field field = format == LayoutFormat::kCsv ? parse_csv(text, file, options, lines)
-                                              : parse_numeric_rows(text, file, options, format, lines);
+                                             : parse_numeric_rows(text, file, options, format, lines);
   if (field.heliostats.empty()) throw_input_error(SourcePos{file, 1, 1, ""}, "no heliostats in the layout");
   check_duplicates(field, lines, file, options.duplicate_tolerance_m);
   // Every heliostat is in a pod, or none is.

@@ -30,7 +30,7 @@ inline constexpr double kMinDuplicateToleranceM = 1e-6;
 
 struct LayoutImportOptions {
   LayoutFormat format = LayoutFormat::kAuto;
-  double mirror_area_m2 = 2.23;  // for rows without area_m2; (0, kMaxMirrorAreaM2]
+  double mirror_area_m2 = 2.23;         // for rows without area_m2; (0, kMaxMirrorAreaM2]
   double duplicate_tolerance_m = 1e-3;  // two heliostats closer than this are one position twice;
                                         // [kMinDuplicateToleranceM, 10]
 };

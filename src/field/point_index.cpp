@@ -10,11 +10,12 @@ constexpr int kLeafSize = 8;
 
 }  // namespace
 
-PointIndex::PointIndex(const std::vector<Point2>& points) : PointIndex(points, [&] {
-  std::vector<int> all(points.size());
-  std::iota(all.begin(), all.end(), 0);
-  return all;
-}()) {}
+PointIndex::PointIndex(const std::vector<Point2>& points)
+    : PointIndex(points, [&] {
+        std::vector<int> all(points.size());
+        std::iota(all.begin(), all.end(), 0);
+        return all;
+      }()) {}
 
 PointIndex::PointIndex(const std::vector<Point2>& points, std::vector<int> ids)
     : pts_(points), order_(std::move(ids)), leaf_of_(points.size(), -1), removed_(points.size(), 0) {
@@ -24,8 +25,8 @@ PointIndex::PointIndex(const std::vector<Point2>& points, std::vector<int> ids)
 }
 
 int PointIndex::build(int begin, int end, int parent) {
-  Node node{pts_[order_[begin]].x_m, pts_[order_[begin]].x_m, pts_[order_[begin]].y_m, pts_[order_[begin]].y_m,
-            begin, end};
+  Node node{
+      pts_[order_[begin]].x_m, pts_[order_[begin]].x_m, pts_[order_[begin]].y_m, pts_[order_[begin]].y_m, begin, end};
   for (int i = begin; i < end; ++i) {
     const Point2& p = pts_[order_[i]];
     node.min_x = std::min(node.min_x, p.x_m), node.max_x = std::max(node.max_x, p.x_m);

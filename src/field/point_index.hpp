@@ -41,17 +41,17 @@ class PointIndex {
     int begin, end;                     // its points: order_[begin, end)
     int left = -1, right = -1;          // children (-1: a leaf)
     int parent = -1;
-    int alive = 0;                      // points not yet removed
+    int alive = 0;  // points not yet removed
   };
   int build(int begin, int end, int parent);
   double box_distance2(const Node& node, const Point2& q) const;
   void search(int node, const Point2& q, int skip, int k, std::vector<std::pair<double, int>>& best) const;
 
   const std::vector<Point2>& pts_;
-  std::vector<int> order_;          // indexed point ids, grouped by leaf
-  std::vector<Node> nodes_;         // nodes_[0] is the root
-  std::vector<int> leaf_of_;        // point id -> its leaf (-1: not indexed)
-  std::vector<char> removed_;       // point id -> removed
+  std::vector<int> order_;     // indexed point ids, grouped by leaf
+  std::vector<Node> nodes_;    // nodes_[0] is the root
+  std::vector<int> leaf_of_;   // point id -> its leaf (-1: not indexed)
+  std::vector<char> removed_;  // point id -> removed
 };
 
 }  // namespace heliodrone

@@ -13,10 +13,14 @@ long long cell_key(long long cx, long long cy) { return cx * 1000003LL + cy; }
 
 const char* to_string(SiteKind k) {
   switch (k) {
-    case SiteKind::kTower: return "tower";
-    case SiteKind::kGap: return "gap";
-    case SiteKind::kEdge: return "edge";
-    case SiteKind::kGiven: return "given";
+    case SiteKind::kTower:
+      return "tower";
+    case SiteKind::kGap:
+      return "gap";
+    case SiteKind::kEdge:
+      return "edge";
+    case SiteKind::kGiven:
+      return "given";
   }
   return "?";
 }

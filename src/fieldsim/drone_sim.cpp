@@ -21,7 +21,8 @@ constexpr double kEps = 1e-9;
 
 ChargerBank::ChargerBank(int stations, int chargers_per_station)
     : busy_(static_cast<std::size_t>(std::max(stations, 0)),
-            std::vector<std::vector<std::pair<double, double>>>(static_cast<std::size_t>(std::max(chargers_per_station, 1)))) {}
+            std::vector<std::vector<std::pair<double, double>>>(
+                static_cast<std::size_t>(std::max(chargers_per_station, 1)))) {}
 
 double ChargerBank::book(int station, double arrive_s, double duration_s) {
   auto& chargers = busy_.at(static_cast<std::size_t>(station));
@@ -164,7 +165,8 @@ void DroneSim::start_day() {
   record({t_, 0, 0, EventKind::kDayStart, LegKind::kNone, -1, -1, pos_, pos_});
   // Days share the sets as evenly as whole sets allow.
   const long long end_set = static_cast<long long>(sets_) * (day_ + 1) / days_;
-  day_end_mirror_ = static_cast<int>(std::min<long long>(end_set * p_.devices, static_cast<long long>(work_.mirrors.size())));
+  day_end_mirror_ =
+      static_cast<int>(std::min<long long>(end_set * p_.devices, static_cast<long long>(work_.mirrors.size())));
 }
 
 void DroneSim::end_day() {
@@ -215,8 +217,7 @@ void DroneSim::hop(const Point2& to, LegKind leg, int carrying) {
   // kHover: hover power on every airborne second (the thesis); kLegs: each phase at its own.
   const bool legs = p_.energy.charge == EnergyCharge::kLegs;
   const double takeoff_j = p_.takeoff_s * (legs ? climb_power(carrying) : pw),
-               fly_j = fly * (legs ? cruise_power(carrying) : pw),
-               landing_j = p_.landing_s * pw;
+               fly_j = fly * (legs ? cruise_power(carrying) : pw), landing_j = p_.landing_s * pw;
   if (p_.record_timeline) {
     PathEvent e{t_, p_.takeoff_s, 0, EventKind::kTakeOff, leg, carrying, -1, pos_, pos_};
     e.energy_j = takeoff_j;
@@ -518,7 +519,8 @@ void DroneSim::step() {
         }
       }
       return;
-    case Phase::kDone: return;
+    case Phase::kDone:
+      return;
   }
 }
 

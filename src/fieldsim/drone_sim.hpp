@@ -49,17 +49,17 @@ class DroneSim {
     Point2 pos;
     bool at_station = true;  // at a station (or on the cart) rather than on a mirror
     double water_l = 0;
-    double ready_s = 0;      // when its current fill is done
+    double ready_s = 0;  // when its current fill is done
     double used_l = 0;
-    double left_l = 0;       // water its heliostat still needs after the running fill
-    int fill = 0;            // fills done or running on its heliostat
-    int heliostat = -1;      // the mirror it is on (-1 at a station)
-    int next = 0;            // index in the sector's order of its next mirror (j, j + k, ...)
-    int set = -1;            // set of the mirror it is on
+    double left_l = 0;   // water its heliostat still needs after the running fill
+    int fill = 0;        // fills done or running on its heliostat
+    int heliostat = -1;  // the mirror it is on (-1 at a station)
+    int next = 0;        // index in the sector's order of its next mirror (j, j + k, ...)
+    int set = -1;        // set of the mirror it is on
   };
   using Stops = std::vector<std::pair<Point2, int>>;  // where to, carrying which device (-1 none)
 
-  double power(int carrying) const;  // hover
+  double power(int carrying) const;         // hover
   double climb_power(int carrying) const;   // take-off
   double cruise_power(int carrying) const;  // level flight
   double hop_time(const Point2& a, const Point2& b) const;
@@ -105,8 +105,8 @@ class DroneSim {
   int day_ = 0;
   int days_ = 1;
   int sets_ = 0;
-  int set_ = -1;             // set of the current action
-  int day_end_mirror_ = 0;   // index of the first mirror of the next day
+  int set_ = -1;                    // set of the current action
+  int day_end_mirror_ = 0;          // index of the first mirror of the next day
   std::vector<int> record_of_set_;  // set -> index into PathResult::sets (-1 none yet)
   std::size_t set_record_ = 0;
 };

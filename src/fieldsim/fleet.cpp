@@ -27,7 +27,8 @@ double median(std::vector<double> v) {
 // A count computed wider (long long or double) as an int; past int it is a bug in the bounds.
 int narrow_count(double v, const char* what) {
   if (!(v >= 0 && v <= 2147483647.0)) {
-    throw HeliodroneError(Error{ErrorCode::kInternal, fmt::format("{} = {} does not fit an int", what, v), SourcePos{}});
+    throw HeliodroneError(
+        Error{ErrorCode::kInternal, fmt::format("{} = {} does not fit an int", what, v), SourcePos{}});
   }
   return static_cast<int>(v);
 }

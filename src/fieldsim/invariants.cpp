@@ -121,7 +121,8 @@ std::vector<std::string> check_path_invariants(const Field& field, const PathPar
     if (e.kind == EventKind::kPickUp) {
       auto c = carrying.find(e.drone);
       if (c != carrying.end() && c->second >= 0) {
-        fail(fmt::format("drone {} picks up device {} while carrying device {} at t={}", e.drone, e.device, c->second, e.t_s));
+        fail(fmt::format("drone {} picks up device {} while carrying device {} at t={}", e.drone, e.device, c->second,
+                         e.t_s));
       }
       if (held[e.device]) fail(fmt::format("device {} picked up twice at t={}", e.device, e.t_s));
       auto le = last_end.find(e.device);
@@ -159,7 +160,8 @@ std::vector<std::string> check_path_invariants(const Field& field, const PathPar
         if (s >= b - eps && day == e.day) future = true;
         if (s <= a + eps && f >= b - eps) busy = true;
       }
-      if (future && !busy) fail(fmt::format("drone {} idles from t={} to {} while device {} has no work", e.drone, a, b, dev));
+      if (future && !busy)
+        fail(fmt::format("drone {} idles from t={} to {} while device {} has no work", e.drone, a, b, dev));
     }
   }
   // Airborne time is the sum of legs; energy between charges within the battery; the drone's
@@ -180,7 +182,8 @@ std::vector<std::string> check_path_invariants(const Field& field, const PathPar
       fail(fmt::format("drone {}: airborne {} s but its legs sum to {} s", d, s.airborne_s, air));
     }
     if (params.charging && peak > params.energy.battery_energy_j * (1 + 1e-9)) {
-      fail(fmt::format("drone {}: {} J drawn between charges, battery holds {} J", d, peak, params.energy.battery_energy_j));
+      fail(fmt::format("drone {}: {} J drawn between charges, battery holds {} J", d, peak,
+                       params.energy.battery_energy_j));
     }
     const double accounted = s.airborne_s + s.idle_s + s.charging_s + s.queue_s + s.handling_s;
     if (std::abs(accounted - s.total_s) > eps * std::max(1.0, s.total_s)) {

@@ -83,30 +83,30 @@ struct EnergyModel {
 
 struct PathParams {
   Scenario scenario = Scenario::kCentralStation;
-  int devices = 4;                     // cleaning devices per drone (k)
-  int drones = 1;                      // drones sharing the field (each its own balanced sector)
-  double water_per_device_l = 1.0;     // tank of one device
-  double water_l_per_m2 = 0.03;        // ultrasonic cleaning
-  double cleaning_time_s = 216;        // one mirror of reference_mirror_area_m2 (3 min 36 s)
+  int devices = 4;                         // cleaning devices per drone (k)
+  int drones = 1;                          // drones sharing the field (each its own balanced sector)
+  double water_per_device_l = 1.0;         // tank of one device
+  double water_l_per_m2 = 0.03;            // ultrasonic cleaning
+  double cleaning_time_s = 216;            // one mirror of reference_mirror_area_m2 (3 min 36 s)
   double reference_mirror_area_m2 = 2.23;  // cleaning time scales with area / this
-  double speed_m_s = 3.0;              // drone mean speed
+  double speed_m_s = 3.0;                  // drone mean speed
   double takeoff_s = 10;
   double landing_s = 10;
-  double pickup_s = 0;                 // latching a device once landed
+  double pickup_s = 0;  // latching a device once landed
   double place_s = 0;
-  double refill_s = 0;                 // filling a device's tank at the station or cart
-  double buffer_s = 60;                // minimum drone idle per set of mirrors
-  std::optional<Point2> station;       // central station; default: the tower
-  int station_count = 1;               // stations: the central one + station_count - 1 chosen by
-                                       // choose_stations from station_sites
-  std::vector<Point2> station_sites;   // candidate sites (empty: candidate_station_sites(field))
-  std::vector<Point2> stations;        // resolved positions; when not empty they replace station
-                                       // and station_count (stations[0] is the central one)
-  int chargers_per_station = 1;        // drones sharing a station queue for its chargers
-  double cart_offset_m = 3.0;          // cart parks this far from the working set's centre, tower side
+  double refill_s = 0;                // filling a device's tank at the station or cart
+  double buffer_s = 60;               // minimum drone idle per set of mirrors
+  std::optional<Point2> station;      // central station; default: the tower
+  int station_count = 1;              // stations: the central one + station_count - 1 chosen by
+                                      // choose_stations from station_sites
+  std::vector<Point2> station_sites;  // candidate sites (empty: candidate_station_sites(field))
+  std::vector<Point2> stations;       // resolved positions; when not empty they replace station
+                                      // and station_count (stations[0] is the central one)
+  int chargers_per_station = 1;       // drones sharing a station queue for its chargers
+  double cart_offset_m = 3.0;         // cart parks this far from the working set's centre, tower side
   VisitOrder order = VisitOrder::kBest;
   int cleaning_period_days = 7;
-  double working_hours_per_day = 24;   // for drones_needed
+  double working_hours_per_day = 24;  // for drones_needed
   DayEnd day_end = DayEnd::kDroneHome;
   bool return_devices_at_end = false;  // fly the devices home after the last mirror (the
                                        // thesis stops when the last mirror is clean)
@@ -126,18 +126,29 @@ struct PathParams {
   // battery_wh, so the factors above are 1 and the path job refuses to run it (the coupled job
   // derives its own).
   bool legs_drone_given = true;
-  bool record_timeline = true;         // off for searches; results are the same
-  bool find_drones_needed = true;      // simulate_best_path: fill drones_needed by size_fleet
-  double balance_tolerance = 0.03;     // sectors: stop rebalancing when longest / shortest <= 1 + this
-  int balance_iterations = 6;          // sectors: most simulations spent balancing one fleet
+  bool record_timeline = true;      // off for searches; results are the same
+  bool find_drones_needed = true;   // simulate_best_path: fill drones_needed by size_fleet
+  double balance_tolerance = 0.03;  // sectors: stop rebalancing when longest / shortest <= 1 + this
+  int balance_iterations = 6;       // sectors: most simulations spent balancing one fleet
 
   // Throws HeliodroneError (kInvalidInput) naming the first bad parameter.
   void validate() const;
 };
 
 enum class EventKind {
-  kTakeOff, kFlight, kLanding, kPickUp, kPlace, kCleanStart, kCleanEnd, kRefill, kIdle,
-  kCharge, kDayStart, kDayEnd, kQueue,
+  kTakeOff,
+  kFlight,
+  kLanding,
+  kPickUp,
+  kPlace,
+  kCleanStart,
+  kCleanEnd,
+  kRefill,
+  kIdle,
+  kCharge,
+  kDayStart,
+  kDayEnd,
+  kQueue,
 };
 const char* to_string(EventKind k);
 
@@ -147,7 +158,7 @@ const char* to_string(LegKind k);
 
 // One event. Durations are 0 for instants (pick up with pickup_s = 0, clean start/end).
 struct PathEvent {
-  double t_s = 0;           // start time, working time since the first day's start
+  double t_s = 0;  // start time, working time since the first day's start
   double duration_s = 0;
   int drone = 0;
   EventKind kind = EventKind::kIdle;
@@ -159,41 +170,41 @@ struct PathEvent {
   double energy_j = 0;           // airborne events: energy drawn; charge: energy restored
   int set = -1;
   int day = -1;
-  double water_delta_l = 0;      // refill: water put in; clean-start: water this fill uses
-  int fill = -1;                 // clean-start: which fill of its heliostat (0 = first)
-  int station = -1;              // refill, charge, queue: index into PathResult::stations
+  double water_delta_l = 0;  // refill: water put in; clean-start: water this fill uses
+  int fill = -1;             // clean-start: which fill of its heliostat (0 = first)
+  int station = -1;          // refill, charge, queue: index into PathResult::stations
 };
 
 struct SetRecord {
   int drone = 0;
-  int set = 0;     // index within the drone's work
+  int set = 0;  // index within the drone's work
   int day = 0;
   int mirrors = 0;
   double start_s = 0;
-  double idle_s = 0;     // drone docked waiting for a device during this set
-  bool refill = false;   // a device went for water in this set
+  double idle_s = 0;    // drone docked waiting for a device during this set
+  bool refill = false;  // a device went for water in this set
   bool charge = false;
 };
 
 struct DroneSummary {
-  double airborne_s = 0;     // take-offs + flights + landings
-  double idle_s = 0;         // docked waiting for devices
+  double airborne_s = 0;  // take-offs + flights + landings
+  double idle_s = 0;      // docked waiting for devices
   double charging_s = 0;
-  double queue_s = 0;        // waiting for a free charger at a shared station
-  double handling_s = 0;     // pick-up, place, refill
-  double total_s = 0;        // working time over the whole period (sum of days)
+  double queue_s = 0;     // waiting for a free charger at a shared station
+  double handling_s = 0;  // pick-up, place, refill
+  double total_s = 0;     // working time over the whole period (sum of days)
   double distance_m = 0;
-  int legs = 0;              // flights
+  int legs = 0;  // flights
   int sets = 0;
   int charges = 0;
-  int refills = 0;           // every refill (on the way to a mirror or mid-mirror)
-  int fill_trips = 0;        // mid-mirror trips: a device taken to water and back to its heliostat
+  int refills = 0;     // every refill (on the way to a mirror or mid-mirror)
+  int fill_trips = 0;  // mid-mirror trips: a device taken to water and back to its heliostat
   int mirrors = 0;
-  int home_station = 0;      // where its days start and end (nearest to its sector)
-  double area_m2 = 0;        // mirror area of its sector
-  double water_loaded_l = 0; // initial tanks + every refill
-  double water_left_l = 0;   // in its devices at the end
-  double longest_task_s = 0; // longest relocation + the way back to a charger, in flight seconds
+  int home_station = 0;           // where its days start and end (nearest to its sector)
+  double area_m2 = 0;             // mirror area of its sector
+  double water_loaded_l = 0;      // initial tanks + every refill
+  double water_left_l = 0;        // in its devices at the end
+  double longest_task_s = 0;      // longest relocation + the way back to a charger, in flight seconds
   double farthest_station_m = 0;  // farthest heliostat of its sector from its nearest station
   std::vector<double> airborne_per_day_s;
   std::vector<double> total_per_day_s;
@@ -216,27 +227,27 @@ struct PathResult {
   // Field-level figures (docs/model.md outputs).
   double water_per_device_l = 0;  // most water any device used over the period
   double water_total_l = 0;
-  double airborne_s = 0;          // sum over drones
-  double idle_s = 0;              // sum over drones of docked waiting
-  double idle_per_set_s = 0;      // median over sets of the docked wait (steady state)
+  double airborne_s = 0;      // sum over drones
+  double idle_s = 0;          // sum over drones of docked waiting
+  double idle_per_set_s = 0;  // median over sets of the docked wait (steady state)
   double mean_idle_per_set_s = 0;
   double charging_s = 0;
-  double total_s = 0;             // time to clean the field: the longest drone's working time
+  double total_s = 0;  // time to clean the field: the longest drone's working time
   double distance_m = 0;
   int legs = 0;
   int sets_count = 0;
-  int cycles = 0;                 // battery cycles per day (most over days and drones)
+  int cycles = 0;  // battery cycles per day (most over days and drones)
   int cycles_total = 0;
-  double airborne_per_day_s = 0;  // most airborne time of one drone in one day
+  double airborne_per_day_s = 0;      // most airborne time of one drone in one day
   double required_flight_time_s = 0;  // airborne per day / cycles per day (no margin)
   // Drones needed: the smallest n whose longest sector fits the period (size_fleet, partition
   // rebuilt for each n). 0 when not searched (simulate_path, or find_drones_needed = false) or
   // when no fleet up to the search's limit fits.
   int drones_needed = 0;
-  bool keeps_buffer = true;       // idle_per_set_s >= buffer_s
+  bool keeps_buffer = true;  // idle_per_set_s >= buffer_s
   // The run's own terms, so reports read without the parameters beside them.
-  double tank_l = 0;              // water_per_device_l: one device's tank
-  int period_days = 0;            // cleaning_period_days
+  double tank_l = 0;    // water_per_device_l: one device's tank
+  int period_days = 0;  // cleaning_period_days
   int chargers_per_station = 1;
   // Fleet figures.
   double available_s = 0;         // cleaning_period_days x working_hours_per_day
@@ -284,9 +295,9 @@ PathResult simulate_path(const Field& field, const PathParams& params, VisitOrde
 // run). Results do not depend on it: a run with a fresh state gives the same partition.
 struct SectorState {
   VisitOrder order = VisitOrder::kBest;
-  Point2 origin;               // the central station the route starts from
+  Point2 origin;  // the central station the route starts from
   std::vector<int> route;
-  std::vector<double> probe;   // per heliostat: its set's time in a one-drone run, seconds
+  std::vector<double> probe;                     // per heliostat: its set's time in a one-drone run, seconds
   std::map<int, std::vector<std::size_t>> cuts;  // the partition each fleet size settled on
 };
 // The same, reusing and updating `state` (may be null).
@@ -302,8 +313,8 @@ PathResult simulate_best_path(const Field& field, const PathParams& params);
 // by bisection, so `n` fits and `n - 1` was simulated and does not). params.order must be an
 // order (not kBest). `tried` lists every n simulated with its longest sector.
 struct FleetSizing {
-  int drones_needed = 0;   // 0: not even max_drones fit
-  PathResult run;          // at drones_needed (at max_drones when none fits)
+  int drones_needed = 0;  // 0: not even max_drones fit
+  PathResult run;         // at drones_needed (at max_drones when none fits)
   std::vector<std::pair<int, double>> tried;
 };
 FleetSizing size_fleet(const Field& field, const PathParams& params, int max_drones, SectorState* state = nullptr);
@@ -341,7 +352,6 @@ CyclePlan plan_cycles(double airborne_per_day_s, double max_flight_time_s, doubl
 // at a time and cleaning whenever the drone idles; the drone carries at most one device;
 // airborne time equals the sum of its legs; energy between charges within the battery; no
 // station charges more drones at once than it has chargers.
-std::vector<std::string> check_path_invariants(const Field& field, const PathParams& params,
-                                               const PathResult& result);
+std::vector<std::string> check_path_invariants(const Field& field, const PathParams& params, const PathResult& result);
 
 }  // namespace heliodrone

@@ -1,8 +1,8 @@
 // The flight-path model's parameters, order choice, device sweep and cycle rule (see
 // path_model.hpp for the rules; drone_sim.cpp simulates one drone, fleet.cpp the fleet).
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "fieldsim/path_model.hpp"
@@ -47,13 +47,15 @@ void PathParams::validate() const {
   auto above = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
   require(devices >= 1 && devices <= 64, "devices", fmt::format("{} must be in [1, 64]", devices));
   require(drones >= 1 && drones <= 1000, "drones", fmt::format("{} must be in [1, 1000]", drones));
-  require(above(water_per_device_l, 0, 100), "water_per_device_l", fmt::format("{} must be in (0, 100]", water_per_device_l));
+  require(above(water_per_device_l, 0, 100), "water_per_device_l",
+          fmt::format("{} must be in (0, 100]", water_per_device_l));
   require(in(water_l_per_m2, 0, 10), "water_l_per_m2", "must be in [0, 10]");
   require(above(cleaning_time_s, 0, 1e6), "cleaning_time_s", "must be in (0, 1e6]");
   require(above(reference_mirror_area_m2, 0, kMaxMirrorAreaM2), "reference_mirror_area_m2",
           fmt::format("must be in (0, {:g}]", kMaxMirrorAreaM2));
   require(in(speed_m_s, 0.01, 100), "speed_m_s", fmt::format("{} must be in [0.01, 100]", speed_m_s));
-  require(in(takeoff_s, 0, 3600) && in(landing_s, 0, 3600), "takeoff_s", "take-off and landing times must be in [0, 3600]");
+  require(in(takeoff_s, 0, 3600) && in(landing_s, 0, 3600), "takeoff_s",
+          "take-off and landing times must be in [0, 3600]");
   require(in(pickup_s, 0, 3600) && in(place_s, 0, 3600) && in(refill_s, 0, 36000), "pickup_s",
           "handling times must be in [0, 3600] (refill_s [0, 36000])");
   require(in(buffer_s, 0, 36000), "buffer_s", "must be in [0, 36000]");
@@ -72,7 +74,8 @@ void PathParams::validate() const {
                    energy.cruise_factor_empty}) {
     require(above(f, 0, 100), "energy", "leg power factors must be in (0, 100]");
   }
-  require(station_count >= 1 && station_count <= 1000, "stations", fmt::format("{} must be in [1, 1000]", station_count));
+  require(station_count >= 1 && station_count <= 1000, "stations",
+          fmt::format("{} must be in [1, 1000]", station_count));
   require(chargers_per_station >= 1 && chargers_per_station <= 1000, "chargers_per_station",
           fmt::format("{} must be in [1, 1000]", chargers_per_station));
   require(in(balance_tolerance, 0, 10), "balance_tolerance", "must be in [0, 10]");
@@ -82,8 +85,8 @@ void PathParams::validate() const {
             "station_sites", fmt::format("must be in [-{:g}, {:g}]", kMaxCoordinateM, kMaxCoordinateM));
   }
   for (const auto& s : stations) {
-    require(in(s.x_m, -kMaxCoordinateM, kMaxCoordinateM) && in(s.y_m, -kMaxCoordinateM, kMaxCoordinateM),
-            "stations", fmt::format("must be in [-{:g}, {:g}]", kMaxCoordinateM, kMaxCoordinateM));
+    require(in(s.x_m, -kMaxCoordinateM, kMaxCoordinateM) && in(s.y_m, -kMaxCoordinateM, kMaxCoordinateM), "stations",
+            fmt::format("must be in [-{:g}, {:g}]", kMaxCoordinateM, kMaxCoordinateM));
   }
 }
 
@@ -100,7 +103,8 @@ PathResult simulate_best_path(const Field& field, const PathParams& params) {
     double best_total = 1e300, best_air = 1e300;
     for (auto order : {VisitOrder::kRowByRow, VisitOrder::kZigZag, VisitOrder::kOptimised}) {
       auto run = simulate_path(field, quiet, order);
-      if (run.total_s < best_total - 1e-6 || (std::abs(run.total_s - best_total) <= 1e-6 && run.airborne_s < best_air)) {
+      if (run.total_s < best_total - 1e-6 ||
+          (std::abs(run.total_s - best_total) <= 1e-6 && run.airborne_s < best_air)) {
         best_total = run.total_s;
         best_air = run.airborne_s;
         best = order;
@@ -127,7 +131,8 @@ PathResult simulate_best_path(const Field& field, const PathParams& params) {
 }
 
 DeviceSweep sweep_devices(const Field& field, const PathParams& params, int from, int to) {
-  require(from >= 1 && to >= from && to <= 64, "sweep_devices", fmt::format("{}..{} is not a range within 1..64", from, to));
+  require(from >= 1 && to >= from && to <= 64, "sweep_devices",
+          fmt::format("{}..{} is not a range within 1..64", from, to));
   DeviceSweep sweep;
   PathParams p = params;
   p.record_timeline = false;
@@ -153,9 +158,10 @@ CyclePlan plan_cycles(double airborne_per_day_s, double max_flight_time_s, doubl
   // or a longer day is past any integer.
   const double cycles = std::max(1.0, std::ceil(airborne_per_day_s / max_flight_time_s - 1e-12));
   if (cycles > kMaxCyclesPerDay) {
-    infeasible(fmt::format("{:.0f} s airborne a day on {:.3g} s flights needs {:.3g} battery cycles a day, more than {} "
-                           "(one a minute: a cycle takes a landing, a battery change or charge and a take-off)",
-                           airborne_per_day_s, max_flight_time_s, cycles, kMaxCyclesPerDay));
+    infeasible(
+        fmt::format("{:.0f} s airborne a day on {:.3g} s flights needs {:.3g} battery cycles a day, more than {} "
+                    "(one a minute: a cycle takes a landing, a battery change or charge and a take-off)",
+                    airborne_per_day_s, max_flight_time_s, cycles, kMaxCyclesPerDay));
   }
   plan.cycles_per_day = static_cast<int>(cycles);
   plan.flight_time_per_cycle_s = airborne_per_day_s / plan.cycles_per_day;
@@ -168,15 +174,20 @@ const char* to_string(Scenario s) { return s == Scenario::kCart ? "cart" : "cent
 Scenario scenario_from_string(std::string_view text) {
   if (text == "central") return Scenario::kCentralStation;
   if (text == "cart") return Scenario::kCart;
-  throw_input_error(SourcePos{"", 0, 0, "scenario"}, fmt::format("'{}' is not a scenario; expected central or cart", text));
+  throw_input_error(SourcePos{"", 0, 0, "scenario"},
+                    fmt::format("'{}' is not a scenario; expected central or cart", text));
 }
 
 const char* to_string(VisitOrder o) {
   switch (o) {
-    case VisitOrder::kBest: return "best";
-    case VisitOrder::kRowByRow: return "row-by-row";
-    case VisitOrder::kZigZag: return "zig-zag";
-    case VisitOrder::kOptimised: return "optimised";
+    case VisitOrder::kBest:
+      return "best";
+    case VisitOrder::kRowByRow:
+      return "row-by-row";
+    case VisitOrder::kZigZag:
+      return "zig-zag";
+    case VisitOrder::kOptimised:
+      return "optimised";
   }
   return "best";
 }
@@ -200,32 +211,52 @@ DayEnd day_end_from_string(std::string_view text) {
 
 const char* to_string(EventKind k) {
   switch (k) {
-    case EventKind::kTakeOff: return "take-off";
-    case EventKind::kFlight: return "flight";
-    case EventKind::kLanding: return "landing";
-    case EventKind::kPickUp: return "pick-up";
-    case EventKind::kPlace: return "place";
-    case EventKind::kCleanStart: return "clean-start";
-    case EventKind::kCleanEnd: return "clean-end";
-    case EventKind::kRefill: return "refill";
-    case EventKind::kIdle: return "idle";
-    case EventKind::kCharge: return "charge";
-    case EventKind::kDayStart: return "day-start";
-    case EventKind::kDayEnd: return "day-end";
-    case EventKind::kQueue: return "charger-queue";
+    case EventKind::kTakeOff:
+      return "take-off";
+    case EventKind::kFlight:
+      return "flight";
+    case EventKind::kLanding:
+      return "landing";
+    case EventKind::kPickUp:
+      return "pick-up";
+    case EventKind::kPlace:
+      return "place";
+    case EventKind::kCleanStart:
+      return "clean-start";
+    case EventKind::kCleanEnd:
+      return "clean-end";
+    case EventKind::kRefill:
+      return "refill";
+    case EventKind::kIdle:
+      return "idle";
+    case EventKind::kCharge:
+      return "charge";
+    case EventKind::kDayStart:
+      return "day-start";
+    case EventKind::kDayEnd:
+      return "day-end";
+    case EventKind::kQueue:
+      return "charger-queue";
   }
   return "?";
 }
 
 const char* to_string(LegKind k) {
   switch (k) {
-    case LegKind::kNone: return "";
-    case LegKind::kTransport: return "transport";
-    case LegKind::kReposition: return "reposition";
-    case LegKind::kDocking: return "docking";
-    case LegKind::kRefill: return "refill";
-    case LegKind::kCharging: return "charging";
-    case LegKind::kHome: return "home";
+    case LegKind::kNone:
+      return "";
+    case LegKind::kTransport:
+      return "transport";
+    case LegKind::kReposition:
+      return "reposition";
+    case LegKind::kDocking:
+      return "docking";
+    case LegKind::kRefill:
+      return "refill";
+    case LegKind::kCharging:
+      return "charging";
+    case LegKind::kHome:
+      return "home";
   }
   return "?";
 }

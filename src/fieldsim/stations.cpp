@@ -89,7 +89,8 @@ std::vector<Point2> choose_stations(const Field& field, const PathParams& params
     used[best] = 1;
     picks.push_back(best);
     chosen.push_back(candidates[best]);
-    for (std::size_t i = 0; i < demand.size(); ++i) cur[i] = std::min(cur[i], distance_m(demand[i].pos, candidates[best]));
+    for (std::size_t i = 0; i < demand.size(); ++i)
+      cur[i] = std::min(cur[i], distance_m(demand[i].pos, candidates[best]));
   }
   // One pass of interchanges: swap each chosen site for the best unused one when that helps.
   double cost = cost_of(demand, chosen);

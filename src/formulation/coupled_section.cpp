@@ -1,6 +1,5 @@
 #include "formulation/coupled_section.hpp"
 
-
 #include <fmt/format.h>
 
 #include "core/options.hpp"
@@ -31,9 +30,12 @@ bool joint_objective_from_string(std::string_view name, JointObjective& out) {
 
 const char* unit_of(JointObjective o) {
   switch (o) {
-    case JointObjective::kMinFleetCost: return "USD";
-    case JointObjective::kMinFieldTime: return "s";
-    case JointObjective::kMaxFlightTime: return "min";
+    case JointObjective::kMinFleetCost:
+      return "USD";
+    case JointObjective::kMinFieldTime:
+      return "s";
+    case JointObjective::kMaxFlightTime:
+      return "min";
   }
   return "";
 }
@@ -43,8 +45,8 @@ CoupledSpec read_coupled_section(const TomlTable& root) {
   const auto coupled = root.table_or_empty("coupled");
   const auto* t = &coupled;
   s.where = root.pos("coupled");
-  s.sizing = t->choice_or("sizing", "design", {"design", "sweep"}) == "sweep" ? CoupledSizing::kSweep
-                                                                              : CoupledSizing::kDesign;
+  s.sizing =
+      t->choice_or("sizing", "design", {"design", "sweep"}) == "sweep" ? CoupledSizing::kSweep : CoupledSizing::kDesign;
   if (t->contains("devices")) {
     const toml::node* node = t->raw("devices");
     if (auto str = node->as_string()) {
@@ -62,8 +64,8 @@ CoupledSpec read_coupled_section(const TomlTable& root) {
   s.water_margin_l = t->number_or("water_margin_l", s.water_margin_l, Range::closed(0, 100));
   s.water_step_l = t->number_or("water_step_l", s.water_step_l, Range::closed(0, 10));
   s.flight_time_step_min = t->number_or("flight_time_step_min", s.flight_time_step_min, Range::closed(0, 60));
-  s.day_rule = t->choice_or("day_rule", "mean", {"mean", "worst-day"}) == "worst-day" ? DayRule::kWorstDay
-                                                                                       : DayRule::kMean;
+  s.day_rule =
+      t->choice_or("day_rule", "mean", {"mean", "worst-day"}) == "worst-day" ? DayRule::kWorstDay : DayRule::kMean;
   const std::string obj = t->choice_or("design_objective", "min-mass", {"min-mass", "min-cost", "max-flight-time"});
   s.design_objective = obj == "min-cost"          ? DesignObjective::kMinCost
                        : obj == "max-flight-time" ? DesignObjective::kMaxFlightTime
@@ -87,8 +89,9 @@ CoupledSpec read_coupled_section(const TomlTable& root) {
     s.joint_stations.push_back(static_cast<int>(v));
   }
   if (t->contains("prices")) {
-    t->fail("prices", "prices moved to the top-level [prices] section (one price model for the optimiser and the "
-                      "coupled job): rename [coupled.prices] to [prices]");
+    t->fail("prices",
+            "prices moved to the top-level [prices] section (one price model for the optimiser and the "
+            "coupled job): rename [coupled.prices] to [prices]");
   }
   return s;
 }

@@ -81,8 +81,8 @@ void read_flight_beyond_hover(const TomlTable& design, const ConstraintLimits& c
   if (range) {
     b.cruise_speed_min_m_s = t.number_or("cruise_speed_min_m_s", 0.0, Range::closed(0, 15));
     if (b.cruise_speed_min_m_s > b.cruise_speed_max_m_s) {
-      t.fail("cruise_speed_min_m_s", fmt::format("{} is above cruise_speed_max_m_s = {}", b.cruise_speed_min_m_s,
-                                                 b.cruise_speed_max_m_s));
+      t.fail("cruise_speed_min_m_s",
+             fmt::format("{} is above cruise_speed_max_m_s = {}", b.cruise_speed_min_m_s, b.cruise_speed_max_m_s));
     }
   } else if (t.contains("cruise_speed_min_m_s")) {
     t.fail("cruise_speed_min_m_s", "only used with min_range_km on in [design.constraints]");
@@ -101,7 +101,8 @@ BatteryLine read_line(const TomlTable& t, const std::string& name) {
   l.capacity_min_mAh = t.number_or("capacity_min_mAh", 0, Range::closed(0, 1e7));
   l.capacity_max_mAh = t.number_or("capacity_max_mAh", 0, Range::closed(0, 1e7));
   if (l.capacity_max_mAh > 0 && l.capacity_max_mAh < l.capacity_min_mAh) {
-    t.fail("capacity_max_mAh", fmt::format("{} is below capacity_min_mAh = {}", l.capacity_max_mAh, l.capacity_min_mAh));
+    t.fail("capacity_max_mAh",
+           fmt::format("{} is below capacity_min_mAh = {}", l.capacity_max_mAh, l.capacity_min_mAh));
   }
   return l;
 }
@@ -128,8 +129,8 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
       const long long count = s->integer("count", 1, 100000);
       if (to < from) s->fail("to_mAh", fmt::format("{} is below from_mAh = {}", to, from));
       for (long long i = 0; i < count; ++i) {
-        d.screening_capacities_mAh.push_back(count == 1 ? from : from + (to - from) * static_cast<double>(i) /
-                                                                           static_cast<double>(count - 1));
+        d.screening_capacities_mAh.push_back(
+            count == 1 ? from : from + (to - from) * static_cast<double>(i) / static_cast<double>(count - 1));
       }
     } else {
       table.fail("objective", "max-screening-score needs screening_capacities_mAh or a [design.screening] table");
@@ -145,8 +146,9 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
   // The frame has no default: a drone of motors, battery and payload alone is not a drone.
   auto masses = table.optional_table("masses");
   if (!masses) {
-    table.fail("masses", "missing [design.masses]: give frame_g (frame, flight controller and cabling; the thesis's "
-                         "reference build has 1971 g) or frame = \"from-diameter\" with hub_g");
+    table.fail("masses",
+               "missing [design.masses]: give frame_g (frame, flight controller and cabling; the thesis's "
+               "reference build has 1971 g) or frame = \"from-diameter\" with hub_g");
   }
   {
     const auto& t = masses;
@@ -219,7 +221,8 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
       if (f != "catalog" && f != "thesis-12s" && !own) {
         std::string list = "catalog, thesis-12s";
         for (const auto& l : b.lines) list += ", " + l.name;
-        t->fail("families", fmt::format("'{}' is not one of: {} (own lines go in [design.batteries.lines.NAME])", f, list));
+        t->fail("families",
+                fmt::format("'{}' is not one of: {} (own lines go in [design.batteries.lines.NAME])", f, list));
       }
     }
     if (t->contains("cells")) {
@@ -231,25 +234,27 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
     b.capacity_min_mAh = t->number_or("capacity_min_mAh", b.capacity_min_mAh, Range::left_open(0, 1e7));
     b.capacity_max_mAh = t->number_or("capacity_max_mAh", b.capacity_max_mAh, Range::left_open(0, 1e7));
     if (b.capacity_max_mAh < b.capacity_min_mAh) {
-      t->fail("capacity_max_mAh", fmt::format("{} is below capacity_min_mAh = {}", b.capacity_max_mAh,
-                                              b.capacity_min_mAh));
+      t->fail("capacity_max_mAh",
+              fmt::format("{} is below capacity_min_mAh = {}", b.capacity_max_mAh, b.capacity_min_mAh));
     }
     b.capacity_step_mAh = t->number_or("capacity_step_mAh", 0, Range::closed(0, 1e6));
     b.allow_extrapolation = t->boolean_or("allow_extrapolation", false);
     // The battery model: the thesis's (nominal voltage, usable share) or a LiPo pack.
     auto& fm = d.flight;
-    fm.battery = t->choice_or("model", "lipo", {"thesis", "lipo"}) == "thesis" ? BatteryKind::kThesis : BatteryKind::kLipo;
+    fm.battery =
+        t->choice_or("model", "lipo", {"thesis", "lipo"}) == "thesis" ? BatteryKind::kThesis : BatteryKind::kLipo;
     if (fm.battery == BatteryKind::kLipo) {
       fm.cell_resistance_ohm = t->number_or("cell_resistance_ohm", fm.cell_resistance_ohm, Range::closed(0, 1));
-      fm.cutoff_cell_voltage_v = t->number_or("cutoff_cell_voltage_v", fm.cutoff_cell_voltage_v, Range{0, 4.17, false, true});
+      fm.cutoff_cell_voltage_v =
+          t->number_or("cutoff_cell_voltage_v", fm.cutoff_cell_voltage_v, Range{0, 4.17, false, true});
     } else {
       for (const char* k : {"cell_resistance_ohm", "cutoff_cell_voltage_v"}) {
         if (t->contains(k)) t->fail(k, "only used with model = \"lipo\"");
       }
     }
   }
-  d.flight.avionics_w = table.number_or(
-      "avionics_w", propulsion == PropulsionKind::kMomentum ? 0.0 : kDefaultAvionicsW, Range::closed(0, 1e5));
+  d.flight.avionics_w = table.number_or("avionics_w", propulsion == PropulsionKind::kMomentum ? 0.0 : kDefaultAvionicsW,
+                                        Range::closed(0, 1e5));
   {
     const auto t = table.table_or_empty("pairing");
     d.pairing.mode = t.choice_or("mode", "combinations", {"combinations", "rule"}) == "rule"
@@ -274,8 +279,8 @@ DesignSpec read_design_section(const TomlTable& table, const ConstraintLimits& l
   if (constraints) {
     for (const auto& def : constraint_table()) read_switch(*constraints, def, c);
   }
-  bool flight_time_off = constraints && constraints->contains("min_flight_time_min") &&
-                         !c.on(Constraint::kMinFlightTime);
+  bool flight_time_off =
+      constraints && constraints->contains("min_flight_time_min") && !c.on(Constraint::kMinFlightTime);
   if (table.contains("required_flight_time_min")) {
     auto& s = c.setting(Constraint::kMinFlightTime);
     const bool other = constraints && constraints->contains("min_flight_time_min");

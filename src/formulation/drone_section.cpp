@@ -43,7 +43,8 @@ FrameMassModel read_frame(const TomlTable& t) {
     }
   } else {
     f.kind = FrameMassModel::Kind::kFromPropellerDiameter;
-    if (t.contains("mass_g")) t.fail("mass_g", "only with model = \"fixed\" (from-diameter grows the frame from hub_g and the arms)");
+    if (t.contains("mass_g"))
+      t.fail("mass_g", "only with model = \"fixed\" (from-diameter grows the frame from hub_g and the arms)");
     f.hub_kg = units::g_to_kg(t.number("hub_g", Range::closed(0, kMaxMassG)));
     // Thesis: a 7 x 9 mm carbon tube weighs 0.045 kg per metre.
     f.tube_kg_per_m = units::g_to_kg(t.number_or("tube_g_per_m", 45.0, Range::left_open(0, 1e4)));
@@ -59,7 +60,8 @@ void read_drone(const TomlTable& t, DroneSpec& d, std::optional<PropulsionKind> 
   const bool has_fixed = t.contains("mass_without_battery_g");
   const bool has_build = t.contains("parts") || t.contains("frame");
   if (has_fixed && has_build) {
-    t.fail("mass_without_battery_g", "give mass_without_battery_g or a build-up ([drone.parts] and [drone.frame]), not both");
+    t.fail("mass_without_battery_g",
+           "give mass_without_battery_g or a build-up ([drone.parts] and [drone.frame]), not both");
   }
   if (has_build) {
     MassBuildUp b;
@@ -74,15 +76,17 @@ void read_drone(const TomlTable& t, DroneSpec& d, std::optional<PropulsionKind> 
     if (auto frame = t.optional_table("frame")) {
       b.frame = read_frame(*frame);
     } else {
-      t.fail("parts", "a build-up needs [drone.frame] (model = \"fixed\" with mass_g, or \"from-diameter\" with hub_g)");
+      t.fail("parts",
+             "a build-up needs [drone.frame] (model = \"fixed\" with mass_g, or \"from-diameter\" with hub_g)");
     }
     // motor and propeller may come from a sweep's catalogue combinations instead; checked when resolved.
-    if (b.esc.catalog_id.empty() && !b.esc.mass_g) t.table("parts").fail("esc", "missing: give esc (a catalogue id) or esc_g");
+    if (b.esc.catalog_id.empty() && !b.esc.mass_g)
+      t.table("parts").fail("esc", "missing: give esc (a catalogue id) or esc_g");
     d.build_up = b;
     d.mass_without_battery_g.reset();
   } else {
-    d.mass_without_battery_g = t.number_or("mass_without_battery_g", *d.mass_without_battery_g,
-                                           Range::left_open(0, kMaxMassG));
+    d.mass_without_battery_g =
+        t.number_or("mass_without_battery_g", *d.mass_without_battery_g, Range::left_open(0, kMaxMassG));
   }
 
   const bool has_payload = t.contains("payload_g");
@@ -103,10 +107,11 @@ void read_drone(const TomlTable& t, DroneSpec& d, std::optional<PropulsionKind> 
   const std::string prop = t.choice_or("propulsion", to_string(d.propulsion), {"momentum", "data"});
   const PropulsionKind kind = prop == "data" ? PropulsionKind::kData : PropulsionKind::kMomentum;
   if (physics_propulsion && kind != *physics_propulsion) {
-    t.fail("propulsion", fmt::format("\"{}\" differs from [physics] propulsion = \"{}\", which supersedes it: give one",
-                                     prop, physics_propulsion == PropulsionKind::kMomentum ? "thesis"
-                                           : physics_propulsion == PropulsionKind::kData  ? "data"
-                                                                                           : "motor"));
+    t.fail("propulsion",
+           fmt::format("\"{}\" differs from [physics] propulsion = \"{}\", which supersedes it: give one", prop,
+                       physics_propulsion == PropulsionKind::kMomentum ? "thesis"
+                       : physics_propulsion == PropulsionKind::kData   ? "data"
+                                                                       : "motor"));
   }
   d.propulsion = kind;
 }
@@ -114,8 +119,7 @@ void read_drone(const TomlTable& t, DroneSpec& d, std::optional<PropulsionKind> 
 void read_battery(const TomlTable& t, BatterySpec& b) {
   const bool has_line = t.contains("intercept_g") || t.contains("slope_g_per_mAh");
   b.where = t.pos("family");
-  const std::string family =
-      t.choice_or("family", has_line ? "line" : "thesis-12s", {"thesis-12s", "catalog", "line"});
+  const std::string family = t.choice_or("family", has_line ? "line" : "thesis-12s", {"thesis-12s", "catalog", "line"});
   b.cells = static_cast<int>(t.integer_or("cells", 12, 1, 24));
   if (family == "thesis-12s") {
     b.family = BatterySpec::Family::kThesis12s;
@@ -185,7 +189,9 @@ DroneSpec read_drone_sections(const TomlTable& root, const std::string& base_dir
 Expected<BatteryFamily> resolve_battery_family(const BatterySpec& spec, const Catalog* catalog) {
   BatteryFamily f;
   switch (spec.family) {
-    case BatterySpec::Family::kThesis12s: f = thesis_12s_family(); break;
+    case BatterySpec::Family::kThesis12s:
+      f = thesis_12s_family();
+      break;
     case BatterySpec::Family::kLine:
       f.name = fmt::format("line-{}s", spec.cells);
       f.cells = spec.cells;
@@ -199,12 +205,13 @@ Expected<BatteryFamily> resolve_battery_family(const BatterySpec& spec, const Ca
                      spec.where};
       }
       const auto families = catalog->battery_families();
-      auto it = std::find_if(families.begin(), families.end(),
-                             [&](const BatteryFamily& b) { return b.cells == spec.cells; });
+      auto it =
+          std::find_if(families.begin(), families.end(), [&](const BatteryFamily& b) { return b.cells == spec.cells; });
       if (it == families.end()) {
         return Error{ErrorCode::kInvalidInput,
                      fmt::format("the catalogue has no {}S packs to fit a mass line to (needs two of different "
-                                 "capacity)", spec.cells),
+                                 "capacity)",
+                                 spec.cells),
                      spec.where};
       }
       f = *it;
@@ -247,8 +254,7 @@ Expected<double> airframe_mass_kg(const DroneSpec& drone, const Catalog* catalog
     prop_g = *p;
   }
   const double per_rotor_g = motor_g + prop_g + *esc;
-  return units::g_to_kg(drone.rotors * per_rotor_g + b.avionics_g) +
-         frame_mass_kg(b.frame, drone.rotors, diameter_m);
+  return units::g_to_kg(drone.rotors * per_rotor_g + b.avionics_g) + frame_mass_kg(b.frame, drone.rotors, diameter_m);
 }
 
 }  // namespace heliodrone

@@ -32,8 +32,8 @@ struct MassBuildUp {
   PartMass motor;
   PartMass propeller;  // a sweep propeller may override it with its own mass
   PartMass esc;
-  FrameMassModel frame;      // SI inside (kg, m)
-  double avionics_g = 0;     // flight controller, GNSS, radio, cabling not in the frame model
+  FrameMassModel frame;   // SI inside (kg, m)
+  double avionics_g = 0;  // flight controller, GNSS, radio, cabling not in the frame model
 };
 
 // Payload carried: the cleaning device plus its water.

@@ -35,7 +35,8 @@ void read_radial(const TomlTable& t, RadialStaggerParams& p) {
   p.heliostat_height_m = t.number_or("heliostat_height_m", p.heliostat_height_m, Range::positive());
   p.mirror_area_m2 = t.number_or("mirror_area_m2", p.heliostat_width_m * p.heliostat_height_m, Range::positive());
   p.min_radius_m = t.number_or("min_radius_m", p.min_radius_m, Range::positive());
-  p.azimuthal_spacing_factor = t.number_or("azimuthal_spacing_factor", p.azimuthal_spacing_factor, Range::closed(1, 100));
+  p.azimuthal_spacing_factor =
+      t.number_or("azimuthal_spacing_factor", p.azimuthal_spacing_factor, Range::closed(1, 100));
   p.radial_spacing_factor = t.number_or("radial_spacing_factor", p.radial_spacing_factor, Range::closed(1, 100));
   p.reset_limit = t.number_or("reset_limit", p.reset_limit, Range{1, 100, true, false});
   p.azimuth_min_deg = t.number_or("azimuth_min_deg", p.azimuth_min_deg, Range::closed(-360, 360));
@@ -62,13 +63,15 @@ void read_leg_energy(const TomlTable& t, bool by_power, bool coupled, PathParams
   const bool drone_given = l.contains("mass_kg") || l.contains("empty_mass_kg") || l.contains("rotors") ||
                            l.contains("propeller_diameter_in");
   if (!by_power && (drone_given || !coupled)) {
-    t.fail("energy", "energy = \"legs\" needs the battery as hover_power_w with battery_wh (the parasitic power "
-                     "of a leg is absolute watts, not a share of a flight-time budget)");
+    t.fail("energy",
+           "energy = \"legs\" needs the battery as hover_power_w with battery_wh (the parasitic power "
+           "of a leg is absolute watts, not a share of a flight-time budget)");
   }
   if (coupled && !drone_given && by_power) {
-    t.fail("hover_power_w", "with energy = \"legs\" in a coupled formulation, hover_power_w and battery_wh are the "
-                            "[path.legs] drone's (for the path job): give its mass_kg, rotors and "
-                            "propeller_diameter_in too, or neither (each designed drone flies its own legs)");
+    t.fail("hover_power_w",
+           "with energy = \"legs\" in a coupled formulation, hover_power_w and battery_wh are the "
+           "[path.legs] drone's (for the path job): give its mass_kg, rotors and "
+           "propeller_diameter_in too, or neither (each designed drone flies its own legs)");
   }
   AirframeDrag drag;
   drag.frontal_area_m2 = l.number("frontal_area_m2", Range::left_open(0, 100));
@@ -117,7 +120,8 @@ void read_path(const TomlTable& t, bool coupled, PathParams& p) {
   p.refill_s = t.number_or("refill_s", p.refill_s, Range::closed(0, 36000));
   p.buffer_s = t.number_or("buffer_s", p.buffer_s, Range::closed(0, 36000));
   if (t.contains("station_x_m") || t.contains("station_y_m")) {
-    p.station = Point2{t.number("station_x_m", Range::closed(-1e7, 1e7)), t.number("station_y_m", Range::closed(-1e7, 1e7))};
+    p.station =
+        Point2{t.number("station_x_m", Range::closed(-1e7, 1e7)), t.number("station_y_m", Range::closed(-1e7, 1e7))};
   }
   p.station_count = static_cast<int>(t.integer_or("stations", p.station_count, 1, 1000));
   p.chargers_per_station = static_cast<int>(t.integer_or("chargers_per_station", p.chargers_per_station, 1, 1000));
@@ -135,15 +139,15 @@ void read_path(const TomlTable& t, bool coupled, PathParams& p) {
       };
       const auto x = num(0), y = num(1);
       if (!x || !y || std::abs(*x) > kMaxCoordinateM || std::abs(*y) > kMaxCoordinateM) {
-        t.fail("station_sites", fmt::format("each site must be a pair [x_m, y_m] of numbers within +-{:g} m",
-                                            kMaxCoordinateM));
+        t.fail("station_sites",
+               fmt::format("each site must be a pair [x_m, y_m] of numbers within +-{:g} m", kMaxCoordinateM));
       }
       p.station_sites.push_back({*x, *y});
     }
   }
   p.cart_offset_m = t.number_or("cart_offset_m", p.cart_offset_m, Range::closed(0, 1000));
-  p.order = visit_order_from_string(
-      t.choice_or("order", to_string(p.order), {"best", "row-by-row", "zig-zag", "optimised"}));
+  p.order =
+      visit_order_from_string(t.choice_or("order", to_string(p.order), {"best", "row-by-row", "zig-zag", "optimised"}));
   p.cleaning_period_days = static_cast<int>(t.integer_or("cleaning_period_days", p.cleaning_period_days, 1, 366));
   p.working_hours_per_day = t.number_or("working_hours_per_day", p.working_hours_per_day, Range::left_open(0, 24));
   p.day_end = day_end_from_string(t.choice_or("day_end", to_string(p.day_end), {"drone-home", "devices-done"}));
@@ -169,9 +173,12 @@ void read_path(const TomlTable& t, bool coupled, PathParams& p) {
 
 const char* to_string(FieldSource s) {
   switch (s) {
-    case FieldSource::kHeliopod: return "heliopod";
-    case FieldSource::kRadialStagger: return "radial-stagger";
-    case FieldSource::kFile: return "file";
+    case FieldSource::kHeliopod:
+      return "heliopod";
+    case FieldSource::kRadialStagger:
+      return "radial-stagger";
+    case FieldSource::kFile:
+      return "file";
   }
   return "heliopod";
 }
@@ -191,8 +198,8 @@ FieldSpec read_field_sections(const TomlTable& root, const std::string& base_dir
       spec.source = FieldSource::kFile;
       namespace fs = std::filesystem;
       spec.layout_file = (fs::path(base_dir) / t->string("file")).lexically_normal().string();
-      spec.import.format = layout_format_from_string(
-          t->choice_or("format", "auto", {"auto", "csv", "solarpilot", "sam"}));
+      spec.import.format =
+          layout_format_from_string(t->choice_or("format", "auto", {"auto", "csv", "solarpilot", "sam"}));
       spec.import.mirror_area_m2 = t->number_or("mirror_area_m2", spec.import.mirror_area_m2, Range::positive());
       if (t->contains("tower_x_m") || t->contains("tower_y_m")) {
         spec.tower = Point2{t->number("tower_x_m"), t->number("tower_y_m")};
@@ -202,8 +209,7 @@ FieldSpec read_field_sections(const TomlTable& root, const std::string& base_dir
         const toml::node* node = t->raw("type_areas_m2");
         for (const auto& [key, value] : *node->as_table()) {
           (void)value;
-          spec.type_areas_m2[std::string(key.str())] =
-              areas->number(key.str(), Range::left_open(0, kMaxMirrorAreaM2));
+          spec.type_areas_m2[std::string(key.str())] = areas->number(key.str(), Range::left_open(0, kMaxMirrorAreaM2));
         }
         if (spec.type_areas_m2.empty()) t->fail("type_areas_m2", "expected at least one type = area_m2");
       }
@@ -221,8 +227,10 @@ Field build_field(const FieldSpec& spec) {
     return f;
   };
   switch (spec.source) {
-    case FieldSource::kHeliopod: return named(generate_heliopod_field(spec.heliopod));
-    case FieldSource::kRadialStagger: return named(generate_radial_stagger_field(spec.radial));
+    case FieldSource::kHeliopod:
+      return named(generate_heliopod_field(spec.heliopod));
+    case FieldSource::kRadialStagger:
+      return named(generate_radial_stagger_field(spec.radial));
     case FieldSource::kFile: {
       Field f = read_layout_file(spec.layout_file, spec.import);
       if (spec.tower) f.tower = *spec.tower;
@@ -230,9 +238,9 @@ Field build_field(const FieldSpec& spec) {
         for (auto& h : f.heliostats) {
           auto it = spec.type_areas_m2.find(h.type);
           if (it == spec.type_areas_m2.end()) {
-            throw_input_error(SourcePos{spec.layout_file, 0, 0, "type"},
-                              fmt::format("heliostat {} has type '{}', which [field] type_areas_m2 does not list", h.id,
-                                          h.type));
+            throw_input_error(
+                SourcePos{spec.layout_file, 0, 0, "type"},
+                fmt::format("heliostat {} has type '{}', which [field] type_areas_m2 does not list", h.id, h.type));
           }
           h.area_m2 = it->second;
         }

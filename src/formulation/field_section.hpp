@@ -21,15 +21,15 @@ const char* to_string(FieldSource s);  // "heliopod", "radial-stagger", "file"
 
 struct FieldSpec {
   FieldSource source = FieldSource::kHeliopod;
-  std::string name;               // the plant's name for reports and drawings ([field] name; "":
-                                  // the reports use the formulation's name)
+  std::string name;  // the plant's name for reports and drawings ([field] name; "":
+                     // the reports use the formulation's name)
   HeliopodParams heliopod;
   RadialStaggerParams radial;
-  std::string layout_file;        // kFile: resolved against the formulation's folder
-  LayoutImportOptions import;     // kFile: format and the mirror area of each position
-  std::optional<Point2> tower;    // kFile: tower in the file's coordinates (else the file's, or the origin)
+  std::string layout_file;      // kFile: resolved against the formulation's folder
+  LayoutImportOptions import;   // kFile: format and the mirror area of each position
+  std::optional<Point2> tower;  // kFile: tower in the file's coordinates (else the file's, or the origin)
   std::map<std::string, double> type_areas_m2;  // kFile: mirror area per value of the type column
-  PathParams path;                // [path]
+  PathParams path;                              // [path]
 };
 
 // Reads [field] and [path] from the root table.

@@ -24,14 +24,12 @@ void read_physics(const TomlTable& t, PhysicsConstants& c) {
     c.air_density_kg_m3 = t.number_or("air_density_kg_m3", c.air_density_kg_m3, Range::left_open(0, 10));
   }
   c.gravity_m_s2 = t.number_or("gravity_m_s2", c.gravity_m_s2, Range::left_open(0, 30));
-  c.lift_curve_slope_per_rad = t.number_or("lift_curve_slope_per_rad", c.lift_curve_slope_per_rad,
-                                           Range::left_open(0, 10));
+  c.lift_curve_slope_per_rad =
+      t.number_or("lift_curve_slope_per_rad", c.lift_curve_slope_per_rad, Range::left_open(0, 10));
   c.figure_of_merit = t.number_or("figure_of_merit", c.figure_of_merit, Range::left_open(0, 1));
   c.solidity = t.number_or("solidity", c.solidity, Range::left_open(0, 1));
-  std::string tq = t.choice_or("torque_coefficient", to_string(c.torque_model),
-                               {"thesis-table", "thesis-text"});
-  c.torque_model = tq == "thesis-text" ? TorqueCoefficientModel::kThesisText
-                                       : TorqueCoefficientModel::kThesisTable;
+  std::string tq = t.choice_or("torque_coefficient", to_string(c.torque_model), {"thesis-table", "thesis-text"});
+  c.torque_model = tq == "thesis-text" ? TorqueCoefficientModel::kThesisText : TorqueCoefficientModel::kThesisTable;
   c.cell_voltage_nominal_v = t.number_or("cell_voltage_nominal_v", c.cell_voltage_nominal_v, Range::left_open(0, 5));
   c.cell_voltage_max_v = t.number_or("cell_voltage_max_v", c.cell_voltage_max_v, Range::left_open(0, 5));
   c.cell_voltage_min_v = t.number_or("cell_voltage_min_v", c.cell_voltage_min_v, Range::left_open(0, 5));
@@ -40,7 +38,8 @@ void read_physics(const TomlTable& t, PhysicsConstants& c) {
   }
   c.motor_current_share = t.number_or("motor_current_share", c.motor_current_share, Range::left_open(0, 1));
   c.recharge_rate_c = t.number_or("recharge_rate_c", c.recharge_rate_c, Range::left_open(0, 20));
-  c.bench_air_density_kg_m3 = t.number_or("bench_air_density_kg_m3", c.bench_air_density_kg_m3, Range::left_open(0, 10));
+  c.bench_air_density_kg_m3 =
+      t.number_or("bench_air_density_kg_m3", c.bench_air_density_kg_m3, Range::left_open(0, 10));
 }
 
 // [physics] propulsion: read when given, and its default recorded when the formulation has a
@@ -49,7 +48,9 @@ void read_propulsion(const TomlTable& t, bool has_design, Formulation& f) {
   f.propulsion_given = t.contains("propulsion");
   if (!f.propulsion_given && !has_design) return;
   const std::string v = t.choice_or("propulsion", "data", {"thesis", "momentum", "data", "motor"});
-  f.propulsion = v == "data" ? PropulsionKind::kData : v == "motor" ? PropulsionKind::kMotor : PropulsionKind::kMomentum;
+  f.propulsion = v == "data"    ? PropulsionKind::kData
+                 : v == "motor" ? PropulsionKind::kMotor
+                                : PropulsionKind::kMomentum;
   // The motor model's settings (the data model uses it outside its tables).
   f.esc_efficiency = t.number_or("esc_efficiency", f.esc_efficiency, Range::left_open(0, 1));
   f.max_duty = t.number_or("max_duty", f.max_duty, Range::left_open(0, 1));
@@ -93,7 +94,8 @@ bool Formulation::needs_catalog() const {
 Expected<Override> parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-    return Error{ErrorCode::kInvalidInput, "expected KEY.PATH=VALUE (the value in TOML, e.g. design.payload.water_g=800)",
+    return Error{ErrorCode::kInvalidInput,
+                 "expected KEY.PATH=VALUE (the value in TOML, e.g. design.payload.water_g=800)",
                  SourcePos{"(override)", 0, 0, text}};
   }
   return Override{text.substr(0, eq), text.substr(eq + 1)};
@@ -127,7 +129,8 @@ Expected<Formulation> parse_formulation(const std::string& text, const std::stri
     if (!f.propulsion_given && !has_design) {
       for (const char* k : {"esc_efficiency", "max_duty"}) {
         const auto physics = root.table_or_empty("physics");
-        if (physics.contains(k)) physics.fail(k, "the motor model's: only used with [physics] propulsion or a [design]");
+        if (physics.contains(k))
+          physics.fail(k, "the motor model's: only used with [physics] propulsion or a [design]");
       }
     }
     read_limits(root.table_or_empty("limits"), f.limits);
@@ -148,7 +151,8 @@ Expected<Formulation> parse_formulation(const std::string& text, const std::stri
       const auto physics = root.table_or_empty("physics");
       if (f.drone.battery.depth_of_discharge) {
         if (physics.contains("depth_of_discharge")) {
-          root.table("battery").fail("depth_of_discharge", "set depth_of_discharge in [battery] or in [physics], not both");
+          root.table("battery").fail("depth_of_discharge",
+                                     "set depth_of_discharge in [battery] or in [physics], not both");
         }
         f.physics.depth_of_discharge = *f.drone.battery.depth_of_discharge;
         physics.mark_known("depth_of_discharge");

@@ -14,14 +14,14 @@
 
 #include "../core/expected.hpp"
 #include "../core/toml_reader.hpp"
+#include "../model/constraints.hpp"
+#include "../model/prices.hpp"
+#include "../physics/constants.hpp"
 #include "coupled_section.hpp"
 #include "design_section.hpp"
 #include "drone_section.hpp"
 #include "field_section.hpp"
 #include "sweep_section.hpp"
-#include "../model/constraints.hpp"
-#include "../model/prices.hpp"
-#include "../physics/constants.hpp"
 
 namespace heliodrone {
 
@@ -49,27 +49,28 @@ struct HELIODRONE_EXPORT Formulation {
   // [physics] esc_efficiency and max_duty (the motor model's; the design's FlightModel holds them too).
   double esc_efficiency = 0.95;
   double max_duty = 1.0;
-  ConstraintLimits limits;   // the table's defaults with [limits]
-  PriceRules prices;         // [prices]
-  DroneSpec drone;           // [drone] and [battery]
+  ConstraintLimits limits;  // the table's defaults with [limits]
+  PriceRules prices;        // [prices]
+  DroneSpec drone;          // [drone] and [battery]
 
   std::optional<SweepSpec> sweep;      // [sweep]
   std::optional<DesignSpec> design;    // [design]
   std::optional<FieldSpec> field;      // [field] and [path]
   std::optional<CoupledSpec> coupled;  // [coupled]
 
-  std::vector<Override> overrides;     // applied to the file's values
-  std::vector<DefaultUsed> defaults;   // keys not given, with the default each took
+  std::vector<Override> overrides;    // applied to the file's values
+  std::vector<DefaultUsed> defaults;  // keys not given, with the default each took
 
   // True when the drone or the sweep names catalogue parts, so the catalogue must be loaded.
   bool needs_catalog() const;
 };
 
 // Reads and validates a formulation file (with overrides applied before reading).
-HELIODRONE_EXPORT Expected<Formulation> load_formulation(const std::string& path, const std::vector<Override>& overrides = {});
+HELIODRONE_EXPORT Expected<Formulation> load_formulation(const std::string& path,
+                                                         const std::vector<Override>& overrides = {});
 // Same, from text (`file` names it in messages; relative paths resolve against its folder).
 HELIODRONE_EXPORT Expected<Formulation> parse_formulation(const std::string& text, const std::string& file,
-                                        const std::vector<Override>& overrides = {});
+                                                          const std::vector<Override>& overrides = {});
 // "path=value" (as given to --set) to an Override; an error naming the text when malformed.
 HELIODRONE_EXPORT Expected<Override> parse_override(const std::string& text);
 

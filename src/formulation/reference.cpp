@@ -41,12 +41,16 @@ std::vector<KeyDoc> make_table() {
       {"physics.temperature_c", "number", "deg C", "the ISA temperature at altitude_m", closed(-60, 60),
        "site air temperature (with altitude_m: ISA pressure, this temperature)"},
       {"physics.gravity_m_s2", "number", "m/s^2", "9.81", lo_open(0, 30), "gravity"},
-      {"physics.lift_curve_slope_per_rad", "number", "1/rad", "5.7", lo_open(0, 10), "blade lift-curve slope (blade-element rpm)"},
-      {"physics.figure_of_merit", "number", "", "0.6", lo_open(0, 1), "rotor figure of merit: ideal induced power over shaft power"},
-      {"physics.solidity", "number", "", "0.1344", lo_open(0, 1), "rotor solidity (reproduces the thesis's rpm column)"},
+      {"physics.lift_curve_slope_per_rad", "number", "1/rad", "5.7", lo_open(0, 10),
+       "blade lift-curve slope (blade-element rpm)"},
+      {"physics.figure_of_merit", "number", "", "0.6", lo_open(0, 1),
+       "rotor figure of merit: ideal induced power over shaft power"},
+      {"physics.solidity", "number", "", "0.1344", lo_open(0, 1),
+       "rotor solidity (reproduces the thesis's rpm column)"},
       {"physics.torque_coefficient", "string", "", "\"thesis-table\"", kNone,
        "\"thesis-table\" (C_Q = C_T^1.5, matches the thesis's torque column) or \"thesis-text\" (C_T^1.5 / sqrt 2)"},
-      {"physics.cell_voltage_nominal_v", "number", "V", "3.7", lo_open(0, 5), "LiPo cell nominal voltage (pack voltage = cells x this)"},
+      {"physics.cell_voltage_nominal_v", "number", "V", "3.7", lo_open(0, 5),
+       "LiPo cell nominal voltage (pack voltage = cells x this)"},
       {"physics.cell_voltage_max_v", "number", "V", "4.2", lo_open(0, 5), "full cell voltage"},
       {"physics.cell_voltage_min_v", "number", "V", "3.2", lo_open(0, 5), "empty cell voltage"},
       {"physics.motor_current_share", "number", "", "0.9", lo_open(0, 1),
@@ -59,7 +63,8 @@ std::vector<KeyDoc> make_table() {
        "battery-side power / motor_current_share, the catalogue's full-throttle thrust), \"data\" (each combination's "
        "measured thrust table: battery-side power at the hover thrust, the ESC in it; the fitted motor model outside "
        "the table and for pairs without one, full-throttle thrust moved with the pack voltage by it) or \"motor\" (the "
-       "motor model fitted on the catalogue's tables alone: Kv, resistance, no-load current, propeller-class Ct and Cp, "
+       "motor model fitted on the catalogue's tables alone: Kv, resistance, no-load current, propeller-class Ct and "
+       "Cp, "
        "ESC efficiency once). Given, it also supersedes [drone] propulsion for the [sweep] (thesis or data); "
        "without a [design] the sweep keeps [drone] propulsion"},
       {"physics.bench_air_density_kg_m3", "number", "kg/m^3", "1.225", lo_open(0, 10),
@@ -71,7 +76,8 @@ std::vector<KeyDoc> make_table() {
       {"physics.max_duty", "number", "", "1", lo_open(0, 1),
        "the motor model's full-throttle duty: share of the pack voltage the ESC delivers (with [physics] propulsion or "
        "a [design])"},
-      {"physics.recharge_rate_c", "number", "C", "1", lo_open(0, 20), "battery recharge rate (1 C: a full charge in an hour)"},
+      {"physics.recharge_rate_c", "number", "C", "1", lo_open(0, 20),
+       "battery recharge rate (1 C: a full charge in an hour)"},
 
       // [limits]
       {"limits", "table", "", "", kNone,
@@ -85,7 +91,8 @@ std::vector<KeyDoc> make_table() {
       // [prices]
       {"prices", "table", "", "", kNone,
        "price rules for parts without a catalogue price (one price model for the optimiser and the coupled job); "
-       "defaults are estimates fitted to the thesis's Table 4.8 parts, and every estimated part is named in the output"},
+       "defaults are estimates fitted to the thesis's Table 4.8 parts, and every estimated part is named in the "
+       "output"},
       {"prices.motor_usd_per_g", "number", "USD/g", "0.4533678756476684", nonneg(),
        "a catalogue motor without a price, by its mass (350 USD for the thesis's 772 g motor)"},
       {"prices.motor_usd", "number", "USD", "350", nonneg(), "a motor of unknown mass (a fixed-mass build)"},
@@ -104,7 +111,8 @@ std::vector<KeyDoc> make_table() {
       {"drone", "table", "", "", kNone, "the fixed-mass drone of [sweep] (and of [coupled] sizing = \"sweep\")"},
       {"drone.rotors", "integer", "", "4", kNone, "rotors, 3..16"},
       {"drone.mass_without_battery_g", "number", "g", "5863", lo_open(0, 1e6),
-       "everything but battery and payload (the thesis's reference build); or a build-up in [drone.parts] and [drone.frame]"},
+       "everything but battery and payload (the thesis's reference build); or a build-up in [drone.parts] and "
+       "[drone.frame]"},
       {"drone.payload_g", "number", "g", "", closed(0, 1e6), "one lumped payload, in place of device_g and water_g"},
       {"drone.device_g", "number", "g", "2000", closed(0, 1e6), "one cleaning device"},
       {"drone.water_g", "number", "g", "1000", closed(0, 1e6), "its water"},
@@ -122,13 +130,17 @@ std::vector<KeyDoc> make_table() {
       {"drone.frame", "table", "", "", kNone, "frame of a mass build-up"},
       {"drone.frame.model", "string", "", "\"fixed\"", kNone, "\"fixed\" (mass_g) or \"from-diameter\" (hub and arms)"},
       {"drone.frame.mass_g", "number", "g", "required", closed(0, 1e6), "fixed frame mass"},
-      {"drone.frame.hub_g", "number", "g", "required", closed(0, 1e6), "from-diameter: hub, flight controller, cabling"},
-      {"drone.frame.tube_g_per_m", "number", "g/m", "45", lo_open(0, 1e4), "arm tube linear mass (thesis: 7 x 9 mm carbon)"},
+      {"drone.frame.hub_g", "number", "g", "required", closed(0, 1e6),
+       "from-diameter: hub, flight controller, cabling"},
+      {"drone.frame.tube_g_per_m", "number", "g/m", "45", lo_open(0, 1e4),
+       "arm tube linear mass (thesis: 7 x 9 mm carbon)"},
       {"drone.frame.tubes_per_arm", "integer", "", "1", kNone, "tubes per arm, 1..8"},
-      {"drone.frame.tip_clearance", "number", "share of D", "0.1", closed(0, 2), "gap between neighbouring propeller tips"},
+      {"drone.frame.tip_clearance", "number", "share of D", "0.1", closed(0, 2),
+       "gap between neighbouring propeller tips"},
       {"battery", "table", "", "", kNone, "the fixed-mass drone's battery line"},
       {"battery.family", "string", "", "\"thesis-12s\"", kNone,
-       "\"thesis-12s\" (1256.4 g + 0.2183 g/mAh), \"catalog\" (fitted to the catalogue's packs of `cells`) or \"line\""},
+       "\"thesis-12s\" (1256.4 g + 0.2183 g/mAh), \"catalog\" (fitted to the catalogue's packs of `cells`) or "
+       "\"line\""},
       {"battery.cells", "integer", "", "12", kNone, "cell count, 1..24"},
       {"battery.intercept_g", "number", "g", "required for line", closed(0, 1e6), "line: pack mass at zero capacity"},
       {"battery.slope_g_per_mAh", "number", "g/mAh", "required for line", lo_open(0, 10), "line: mass per mAh"},
@@ -140,10 +152,14 @@ std::vector<KeyDoc> make_table() {
       {"sweep.targets_min", "array of numbers", "min", "[30, 35, 40, 45, 50]", lo_open(0, 1e4), "target hover times"},
       {"sweep.curve", "boolean", "", "false", kNone, "every capacity for every propeller instead of the target search"},
       {"sweep.propellers", "array of tables", "", "required", kNone, "the propellers flown"},
-      {"sweep.propellers[].combination", "string", "", "", kNone, "a catalogue combination (motor + propeller + voltage)"},
-      {"sweep.propellers[].diameter_in", "number", "in", "required without combination", closed(1, 120), "propeller diameter"},
-      {"sweep.propellers[].pitch_in", "number", "in", "required without combination", closed(0.5, 120), "propeller pitch"},
-      {"sweep.propellers[].max_thrust_g", "number", "g", "", lo_open(0, 1e6), "full-throttle thrust (enables the 2:1 check)"},
+      {"sweep.propellers[].combination", "string", "", "", kNone,
+       "a catalogue combination (motor + propeller + voltage)"},
+      {"sweep.propellers[].diameter_in", "number", "in", "required without combination", closed(1, 120),
+       "propeller diameter"},
+      {"sweep.propellers[].pitch_in", "number", "in", "required without combination", closed(0.5, 120),
+       "propeller pitch"},
+      {"sweep.propellers[].max_thrust_g", "number", "g", "", lo_open(0, 1e6),
+       "full-throttle thrust (enables the 2:1 check)"},
       {"sweep.propellers[].mass_g", "number", "g", "", closed(0, 1e5), "propeller mass in place of the build-up's"},
       {"sweep.capacities", "table", "", "", kNone, "the capacities flown"},
       {"sweep.capacities.start_mAh", "number", "mAh", "2000", lo_open(0, 1e7), "first capacity"},
@@ -164,8 +180,10 @@ std::vector<KeyDoc> make_table() {
       {"design.screening.from_mAh", "number", "mAh", "required", lo_open(0, 1e7), "first"},
       {"design.screening.to_mAh", "number", "mAh", "required", lo_open(0, 1e7), "last"},
       {"design.screening.count", "integer", "", "required", kNone, "how many, 1..100000"},
-      {"design.masses", "table", "", "required", kNone, "frame and other fixed masses (no default: a frame must be stated)"},
-      {"design.masses.frame", "string", "", "\"fixed\"", kNone, "\"fixed\" (frame_g) or \"from-diameter\" (hub and arms)"},
+      {"design.masses", "table", "", "required", kNone,
+       "frame and other fixed masses (no default: a frame must be stated)"},
+      {"design.masses.frame", "string", "", "\"fixed\"", kNone,
+       "\"fixed\" (frame_g) or \"from-diameter\" (hub and arms)"},
       {"design.masses.frame_g", "number", "g", "required", nonneg(),
        "fixed frame, flight controller and cabling, whatever the rotor count (thesis reference build: 1971 g)"},
       {"design.masses.hub_g", "number", "g", "required", nonneg(), "from-diameter: hub, flight controller, cabling"},
@@ -178,7 +196,8 @@ std::vector<KeyDoc> make_table() {
       {"design.payload.water_g", "number", "g", "1000", nonneg(), "water per device"},
       {"design.payload.devices", "array of integers", "", "[1]", kNone,
        "devices carried at once, a choice, 0..64 (the coupled job carries one and chooses how many a drone serves)"},
-      {"design.payload.max_extra_g", "number", "g", "50000", pos(), "max-payload: upper bound on payload beyond the devices"},
+      {"design.payload.max_extra_g", "number", "g", "50000", pos(),
+       "max-payload: upper bound on payload beyond the devices"},
       {"design.payload.electronics_w", "number", "W", "0", closed(0, 1e5),
        "what the payload (the cleaning devices) draws from the drone's battery in flight"},
       {"design.avionics_w", "number", "W", "20, 0 with [physics] propulsion = \"thesis\"", closed(0, 1e5),
@@ -246,9 +265,11 @@ std::vector<KeyDoc> make_table() {
       {"design.batteries.max_discharge_c", "number", "C", "each family's", pos(), "C-rating of every family"},
       {"design.batteries.capacity_min_mAh", "number", "mAh", "1000", lo_open(0, 1e7), "smallest capacity"},
       {"design.batteries.capacity_max_mAh", "number", "mAh", "60000", lo_open(0, 1e7), "largest capacity"},
-      {"design.batteries.capacity_step_mAh", "number", "mAh", "0", closed(0, 1e6), "capacity a multiple of this (0: continuous)"},
+      {"design.batteries.capacity_step_mAh", "number", "mAh", "0", closed(0, 1e6),
+       "capacity a multiple of this (0: continuous)"},
       {"design.batteries.model", "string", "", "\"lipo\"", kNone,
-       "\"thesis\" (the nominal cell voltage throughout, [physics] depth_of_discharge of the capacity: t = DoD C V / P) "
+       "\"thesis\" (the nominal cell voltage throughout, [physics] depth_of_discharge of the capacity: t = DoD C V / "
+       "P) "
        "or \"lipo\" (open-circuit voltage from state of charge, ArduPilot SITL's table; voltage under load from the "
        "cells' resistance; stop at the usable depth of discharge or the loaded cut-off, whichever first; currents and "
        "full-throttle thrust checked at the end of the flight)"},
@@ -258,22 +279,27 @@ std::vector<KeyDoc> make_table() {
       {"design.batteries.cutoff_cell_voltage_v", "number", "V", "3.3", Range{0, 4.17, false, true},
        "lipo: loaded cell voltage that ends a flight (0: none, the depth of discharge alone)"},
       {"design.batteries.allow_extrapolation", "boolean", "", "false", kNone,
-       "capacities beyond the packs a line was fitted to (a catalogue family's smallest and largest pack, an own line's "
+       "capacities beyond the packs a line was fitted to (a catalogue family's smallest and largest pack, an own "
+       "line's "
        "stated range); off: refused; on: allowed and flagged in the result"},
-      {"design.batteries.lines", "table", "", "", kNone, "own battery lines, one table each: [design.batteries.lines.NAME]"},
-      {"design.batteries.lines.*", "table", "", "", kNone, "one own battery line (pack mass = intercept + slope x capacity)"},
+      {"design.batteries.lines", "table", "", "", kNone,
+       "own battery lines, one table each: [design.batteries.lines.NAME]"},
+      {"design.batteries.lines.*", "table", "", "", kNone,
+       "one own battery line (pack mass = intercept + slope x capacity)"},
       {"design.batteries.lines.*.cells", "integer", "", "required", kNone, "cell count, 1..32"},
       {"design.batteries.lines.*.intercept_g", "number", "g", "required", nonneg(), "pack mass at zero capacity"},
       {"design.batteries.lines.*.slope_g_per_mAh", "number", "g/mAh", "required", pos(), "mass per mAh"},
       {"design.batteries.lines.*.max_discharge_c", "number", "C", "required", pos(), "continuous C-rating"},
-      {"design.batteries.lines.*.price_usd_per_mAh", "number", "USD/mAh", "[prices] battery_usd_per_mAh", nonneg(), "price"},
+      {"design.batteries.lines.*.price_usd_per_mAh", "number", "USD/mAh", "[prices] battery_usd_per_mAh", nonneg(),
+       "price"},
       {"design.batteries.lines.*.capacity_min_mAh", "number", "mAh", "0 (not stated)", closed(0, 1e7),
        "smallest pack behind the line"},
       {"design.batteries.lines.*.capacity_max_mAh", "number", "mAh", "0 (not stated)", closed(0, 1e7),
        "largest pack behind the line (capacities beyond are extrapolation)"},
       {"design.pairing", "table", "", "", kNone, "how motors and propellers are paired"},
       {"design.pairing.mode", "string", "", "\"combinations\"", kNone,
-       "\"combinations\" (the catalogue's thrust-tested combinations) or \"rule\" (any motor with propellers near its tested sizes)"},
+       "\"combinations\" (the catalogue's thrust-tested combinations) or \"rule\" (any motor with propellers near its "
+       "tested sizes)"},
       {"design.pairing.diameter_tolerance_in", "number", "in", "2", closed(0, 100),
        "rule: propellers within the motor's tested diameters widened by this"},
       {"design.pairing.loaded_rpm_fraction", "number", "", "0.8", lo_open(0, 1), "rule: full-throttle rpm over Kv x V"},
@@ -288,7 +314,8 @@ std::vector<KeyDoc> make_table() {
     store[i + 1] = std::isnan(c.default_limit) ? (c.default_on ? "on" : "off")
                                                : fmt::format("{} ({})", c.default_limit, c.default_on ? "on" : "off");
     if (!c.has_limit) store[i + 1] = c.default_on ? "true" : "false";
-    store[i + 2] = fmt::format("{} {} limit: {}", c.sense == Sense::kAtLeast ? "at least" : "at most", c.unit, c.meaning);
+    store[i + 2] =
+        fmt::format("{} {} limit: {}", c.sense == Sense::kAtLeast ? "at least" : "at most", c.unit, c.meaning);
     k.push_back({store[i].c_str(), c.has_limit ? "boolean or number" : "boolean", c.unit, store[i + 1].c_str(),
                  c.has_limit ? std::optional<Range>(c.limit_range) : kNone, store[i + 2].c_str()});
   }
@@ -299,8 +326,9 @@ std::vector<KeyDoc> make_table() {
       {"field.heliostats", "integer", "", "540 (heliopod), 1000 (radial-stagger)", kNone, "heliostats, 1..10^7"},
       {"field.heliostats_per_pod", "integer", "", "6", kNone, "heliopod: heliostats per pod, 1..6"},
       {"field.pods_per_row", "integer", "", "10", kNone, "heliopod: pods per row"},
-      {"field.mirror_area_m2", "number", "m^2", "2.23 (heliopod, file), heliostat_width_m x heliostat_height_m (radial-stagger)",
-       pos(), "mirror area of one heliostat (file: for rows without one)"},
+      {"field.mirror_area_m2", "number", "m^2",
+       "2.23 (heliopod, file), heliostat_width_m x heliostat_height_m (radial-stagger)", pos(),
+       "mirror area of one heliostat (file: for rows without one)"},
       {"field.near_pod_side_m", "number", "m", "4.6", lo_open(0, 1000), "heliopod: side of pods near the tower"},
       {"field.far_pod_side_m", "number", "m", "6", lo_open(0, 1000), "heliopod: side of far pods"},
       {"field.far_from_m", "number", "m", "1000000000", nonneg(), "heliopod: where far pods start"},
@@ -313,24 +341,29 @@ std::vector<KeyDoc> make_table() {
       {"field.azimuthal_spacing_factor", "number", "widths", "2", closed(1, 100), "radial-stagger: azimuthal pitch"},
       {"field.radial_spacing_factor", "number", "heights", "1.5", closed(1, 100), "radial-stagger: radial row spacing"},
       {"field.reset_limit", "number", "", "1.33", Range{1, 100, true, false}, "radial-stagger: zone slip-plane ratio"},
-      {"field.azimuth_min_deg", "number", "deg", "-180", closed(-360, 360), "radial-stagger: azimuth range start (0 North)"},
+      {"field.azimuth_min_deg", "number", "deg", "-180", closed(-360, 360),
+       "radial-stagger: azimuth range start (0 North)"},
       {"field.azimuth_max_deg", "number", "deg", "180", closed(-360, 360), "radial-stagger: azimuth range end"},
       {"field.file", "string", "", "required for file", kNone, "layout file, relative to the formulation's folder"},
       {"field.format", "string", "", "\"auto\"", kNone, "\"auto\", \"csv\", \"solarpilot\" or \"sam\""},
       {"field.tower_x_m", "number", "m", "the layout's", Range::any(), "tower position East"},
       {"field.tower_y_m", "number", "m", "the layout's", Range::any(), "tower position North"},
-      {"field.name", "string", "", "\"\"", kNone, "the plant's name in reports and drawings (\"\": the formulation's name)"},
+      {"field.name", "string", "", "\"\"", kNone,
+       "the plant's name in reports and drawings (\"\": the formulation's name)"},
       {"field.type_areas_m2", "table", "", "", kNone,
        "file: the mirror area of each heliostat model in the layout's type column (every type present must be listed)"},
-      {"field.type_areas_m2.*", "number", "m^2", "required", lo_open(0, 1000), "mirror area of the heliostats of this type"},
+      {"field.type_areas_m2.*", "number", "m^2", "required", lo_open(0, 1000),
+       "mirror area of the heliostats of this type"},
       // [path]
       {"path", "table", "", "", kNone, "the flight-path model (docs/model.md section 2)"},
-      {"path.scenario", "string", "", "\"central\"", kNone, "\"central\" (water and charging at the tower) or \"cart\""},
+      {"path.scenario", "string", "", "\"central\"", kNone,
+       "\"central\" (water and charging at the tower) or \"cart\""},
       {"path.devices", "integer", "", "4", kNone, "devices per drone, 1..64"},
       {"path.drones", "integer", "", "1", kNone, "drones sharing the field, 1..1000"},
       {"path.water_per_device_l", "number", "L", "1", lo_open(0, 100), "tank of one device"},
       {"path.water_l_per_m2", "number", "L/m^2", "0.03", closed(0, 10), "water to clean one m^2 of mirror"},
-      {"path.cleaning_time_s", "number", "s", "216", lo_open(0, 1e6), "time to clean one mirror of reference_mirror_area_m2"},
+      {"path.cleaning_time_s", "number", "s", "216", lo_open(0, 1e6),
+       "time to clean one mirror of reference_mirror_area_m2"},
       {"path.reference_mirror_area_m2", "number", "m^2", "2.23", pos(), "cleaning time scales with area over this"},
       {"path.speed_m_s", "number", "m/s", "3", lo_open(0, 100), "drone mean speed"},
       {"path.takeoff_s", "number", "s", "10", closed(0, 3600), "one take-off"},
@@ -392,18 +425,21 @@ std::vector<KeyDoc> make_table() {
       // [coupled]
       {"coupled", "table", "", "", kNone, "the coupled sizing/flight-path job (docs/model.md section 3)"},
       {"coupled.sizing", "string", "", "\"design\"", kNone,
-       "\"design\" (the [design] catalogue optimiser) or \"sweep\" (the fixed-mass [drone] with the [sweep] propellers)"},
+       "\"design\" (the [design] catalogue optimiser) or \"sweep\" (the fixed-mass [drone] with the [sweep] "
+       "propellers)"},
       {"coupled.devices", "integer or string", "", "\"buffer-rule\"", kNone,
        "devices per drone, 1..64, or \"buffer-rule\" (the most that keep the idle buffer)"},
       {"coupled.devices_max", "integer", "", "8", kNone, "largest device count searched, 1..64"},
       {"coupled.takeoff_margin_min", "number", "min", "7", closed(0, 600), "added to the flight time per cycle"},
       {"coupled.water_margin_l", "number", "L", "0.15", closed(0, 100), "added to the water per device per cycle"},
       {"coupled.water_step_l", "number", "L", "0.05", closed(0, 10), "water per device rounded up to this (0: exact)"},
-      {"coupled.flight_time_step_min", "number", "min", "1", closed(0, 60), "design flight time rounded to this (0: exact)"},
+      {"coupled.flight_time_step_min", "number", "min", "1", closed(0, 60),
+       "design flight time rounded to this (0: exact)"},
       {"coupled.day_rule", "string", "", "\"mean\"", kNone, "\"mean\" (period / days, the thesis) or \"worst-day\""},
       {"coupled.design_objective", "string", "", "\"min-mass\"", kNone,
        "the loop's drone: \"min-mass\", \"min-cost\" or \"max-flight-time\""},
-      {"coupled.max_iterations", "integer", "", "20", kNone, "loop iterations before it reports no convergence, 1..1000"},
+      {"coupled.max_iterations", "integer", "", "20", kNone,
+       "loop iterations before it reports no convergence, 1..1000"},
       {"coupled.water_tolerance_l", "number", "L", "0.001", lo_open(0, 10), "fixed point: water agrees within this"},
       {"coupled.max_cycles_per_day", "integer", "", "6", kNone, "battery cycles a day allowed, 1..48"},
       {"coupled.max_drones", "integer", "", "4", kNone, "drones available for the period, 1..1000"},
@@ -434,7 +470,8 @@ const std::vector<KeyDoc>& table() {
     static std::string objectives;
     objectives = "what the optimiser seeks:";
     for (const auto& o : objective_table()) {
-      objectives += fmt::format(" \"{}\" ({} {}: {});", o.name, o.maximised ? "maximise" : "minimise", o.unit, o.meaning);
+      objectives +=
+          fmt::format(" \"{}\" ({} {}: {});", o.name, o.maximised ? "maximise" : "minimise", o.unit, o.meaning);
     }
     objectives.back() = '.';
     for (auto& e : k) {
@@ -498,8 +535,9 @@ std::string key_table_markdown(std::span<const KeyDoc> keys) {
     const std::string top = path.substr(0, path.find('.'));
     if (top != section) {
       section = top;
-      out += fmt::format("\n## [{}]\n\n| key | type | unit | default | range | meaning |\n| --- | --- | --- | --- | --- | --- |\n",
-                         section);
+      out += fmt::format(
+          "\n## [{}]\n\n| key | type | unit | default | range | meaning |\n| --- | --- | --- | --- | --- | --- |\n",
+          section);
     }
     auto escape = [](std::string s) {
       std::string r;

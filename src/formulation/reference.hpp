@@ -20,10 +20,10 @@ namespace heliodrone {
 
 struct KeyDoc {
   const char* path;
-  const char* type;           // "table", "number", "integer", "boolean", "string", "array of numbers", ...
-  const char* unit;           // "" when none
-  const char* default_value;  // as the reader states it; "required", or "" when absent means "not set"
-  std::optional<Range> range; // numbers: what the reader accepts
+  const char* type;            // "table", "number", "integer", "boolean", "string", "array of numbers", ...
+  const char* unit;            // "" when none
+  const char* default_value;   // as the reader states it; "required", or "" when absent means "not set"
+  std::optional<Range> range;  // numbers: what the reader accepts
   const char* meaning;
 };
 

@@ -45,8 +45,9 @@ std::vector<double> SweepSpec::capacities_mAh() const {
 SweepSpec read_sweep_section(const TomlTable& table, const DroneSpec& drone) {
   SweepSpec s;
   if (drone.propulsion == PropulsionKind::kMotor) {
-    table.fail("propellers", "propulsion = \"motor\" ([physics]) is the design optimiser's; the sweep flies \"thesis\" "
-                             "or \"data\" (set [drone] propulsion, or [physics] propulsion to one of them)");
+    table.fail("propellers",
+               "propulsion = \"motor\" ([physics]) is the design optimiser's; the sweep flies \"thesis\" "
+               "or \"data\" (set [drone] propulsion, or [physics] propulsion to one of them)");
   }
   auto entries = table.array_of_tables("propellers");
   if (entries.empty()) table.fail("propellers", "missing: a sweep needs at least one propeller");

@@ -14,7 +14,7 @@ namespace heliodrone {
 // One propeller of the sweep: a size (flown with the drone's propulsion model), or a catalogue
 // combination (motor + propeller + voltage), which the data model needs.
 struct SweepPropeller {
-  std::optional<double> diameter_in;   // absent when `combination` names the propeller
+  std::optional<double> diameter_in;  // absent when `combination` names the propeller
   std::optional<double> pitch_in;
   std::optional<double> max_thrust_g;  // one rotor at full throttle, for the 2:1 check
   std::optional<double> mass_g;        // overrides the build-up's propeller mass

@@ -54,18 +54,24 @@ std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation, c
 
 const char* to_string(CoupledStatus s) {
   switch (s) {
-    case CoupledStatus::kDesign: return "design";
-    case CoupledStatus::kInfeasible: return "infeasible";
-    case CoupledStatus::kFailed: return "failed";
+    case CoupledStatus::kDesign:
+      return "design";
+    case CoupledStatus::kInfeasible:
+      return "infeasible";
+    case CoupledStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
 
 Outcome CoupledJobResult::outcome() const {
   switch (status) {
-    case CoupledStatus::kDesign: return Outcome::kDone;
-    case CoupledStatus::kInfeasible: return Outcome::kInfeasible;
-    case CoupledStatus::kFailed: return Outcome::kFailed;
+    case CoupledStatus::kDesign:
+      return Outcome::kDone;
+    case CoupledStatus::kInfeasible:
+      return Outcome::kInfeasible;
+    case CoupledStatus::kFailed:
+      return Outcome::kFailed;
   }
   return Outcome::kFailed;
 }
@@ -97,7 +103,7 @@ Expected<std::vector<std::string>> CoupledJobResult::write_outputs(const std::st
     return Error{ErrorCode::kInvalidInput, "no design to write", SourcePos{out_dir, 0, 0, ""}};
   }
   const fs::path dir = out_dir;
-  const char* all[] = {"design.json", "path.svg", "timeline.csv", "hover-time.svg", "hover-time.dat",
+  const char* all[] = {"design.json",   "path.svg",       "timeline.csv",   "hover-time.svg", "hover-time.dat",
                        "hover-time.gp", "field-path.svg", "field-path.dat", "field-path.gp"};
   try {
     std::error_code ec;
@@ -179,7 +185,8 @@ CoupledJobResult run_unguarded(const Formulation& f, const Catalog* catalog, con
     throw;
   }
   const auto& pe = report.loop.design;
-  report.path = ev.path_params(pe.devices, pe.water_l, pe.drones, pe.design_flight_time_min, pe.drone ? &*pe.drone : nullptr);
+  report.path =
+      ev.path_params(pe.devices, pe.water_l, pe.drones, pe.design_flight_time_min, pe.drone ? &*pe.drone : nullptr);
   PathParams with_timeline = report.path;
   with_timeline.record_timeline = true;
   report.final_run = simulate_best_path(*field, with_timeline);

@@ -25,11 +25,11 @@
 namespace heliodrone::jobs {
 
 struct HELIODRONE_EXPORT CoupledJobOptions {
-  std::string nlp = "none";                      // node NLP of the drone's branch-and-bound (none: exact bracketing)
-  bool joint = true;                             // false: the loop only
-  std::optional<JointObjective> joint_objective; // replaces [coupled] joint_objective
-  std::optional<int> max_drones;                 // replaces [coupled] max_drones
-  DrawingDetail drawing = DrawingDetail::kAuto;  // path.svg and field-path.svg: summary above 3000 heliostats
+  std::string nlp = "none";                       // node NLP of the drone's branch-and-bound (none: exact bracketing)
+  bool joint = true;                              // false: the loop only
+  std::optional<JointObjective> joint_objective;  // replaces [coupled] joint_objective
+  std::optional<int> max_drones;                  // replaces [coupled] max_drones
+  DrawingDetail drawing = DrawingDetail::kAuto;   // path.svg and field-path.svg: summary above 3000 heliostats
   std::function<void(const std::string&)> progress;  // one line of progress text (loop, joint search)
 };
 
@@ -38,9 +38,9 @@ HELIODRONE_EXPORT const char* to_string(CoupledStatus s);
 
 struct HELIODRONE_EXPORT CoupledJobResult {
   CoupledStatus status = CoupledStatus::kFailed;
-  std::string message;                    // when not a design: what could not be met, or why it failed
-  std::shared_ptr<const Field> field;     // the report points into it
-  CoupledReport report;                   // loop, joint optimum, final run, curves
+  std::string message;                 // when not a design: what could not be met, or why it failed
+  std::shared_ptr<const Field> field;  // the report points into it
+  CoupledReport report;                // loop, joint optimum, final run, curves
   std::string catalog_dir, catalog_source;
   std::vector<DefaultUsed> defaults;
 
@@ -55,15 +55,19 @@ struct HELIODRONE_EXPORT CoupledJobResult {
 
 // The drone sizer the coupled job uses for a formulation (the catalogue's branch-and-bound, or the
 // thesis's fixed-mass sweep), for other jobs over the coupled model (the Pareto front).
-HELIODRONE_EXPORT std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation, const CoupledSpec& spec,
-                                               const Catalog* catalog, const CoupledJobOptions& options);
+HELIODRONE_EXPORT std::unique_ptr<DroneSizer> make_coupled_sizer(const Formulation& formulation,
+                                                                 const CoupledSpec& spec, const Catalog* catalog,
+                                                                 const CoupledJobOptions& options);
 
 // `catalog` is needed when [coupled] sizing = "design" (or the sweep names catalogue parts);
 // it may be null otherwise. Bad input is an Error (kInvalidInput); never throws.
-HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const Formulation& formulation, const Catalog* catalog, const CoupledJobOptions& options);
+HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const Formulation& formulation, const Catalog* catalog,
+                                                         const CoupledJobOptions& options);
 
 // Loads the formulation (with overrides) and the catalogue it needs, then runs.
-HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,
-                                       const CoupledJobOptions& options, const std::string& catalog_dir = "");
+HELIODRONE_EXPORT Expected<CoupledJobResult> run_coupled(const std::string& formulation_path,
+                                                         const std::vector<Override>& overrides,
+                                                         const CoupledJobOptions& options,
+                                                         const std::string& catalog_dir = "");
 
 }  // namespace heliodrone::jobs

@@ -20,8 +20,10 @@ using json = nlohmann::ordered_json;
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json constraint_json(const bnb::ConstraintCheck& c) {
-  return {{"name", c.name},   {"sense", to_string(c.sense)}, {"unit", c.unit},           {"value", number_or_null(c.value)},
-          {"limit", c.limit}, {"slack", number_or_null(c.slack)}, {"active", c.active}, {"violation", number_or_null(c.violation)}};
+  return {{"name", c.name},     {"sense", to_string(c.sense)},
+          {"unit", c.unit},     {"value", number_or_null(c.value)},
+          {"limit", c.limit},   {"slack", number_or_null(c.slack)},
+          {"active", c.active}, {"violation", number_or_null(c.violation)}};
 }
 
 std::string sense_of(DesignObjective o) { return is_maximised(o) ? "maximise" : "minimise"; }
@@ -81,8 +83,9 @@ json design_json(const bnb::DesignRecord& d) {
     j["performance"]["range_km"] = c.range_km;
     j["performance"]["best_range_speed_m_s"] = c.cruise_speed_m_s;
     j["performance"]["range_headwind_m_s"] = c.cruise_headwind_m_s;
-    j["performance"]["best_range_speed_at_limit"] =
-        c.cruise_at_max ? json("max") : c.cruise_at_min ? json("min") : json(nullptr);
+    j["performance"]["best_range_speed_at_limit"] = c.cruise_at_max   ? json("max")
+                                                    : c.cruise_at_min ? json("min")
+                                                                      : json(nullptr);
   }
   json rows = json::array();
   for (const auto& row : c.constraints) rows.push_back(constraint_json(row));
@@ -174,7 +177,7 @@ std::string DesignJobResult::to_table() const {
     t += fmt::format("{}hover          {:.0f} W, {:.1f} A from the battery, {:.1f} A per motor, {:.0f} rpm\n", indent,
                      c.hover_power_w, c.hover_current_a, c.motor_current_a, c.rpm);
     if (c.cruise) {
-      const char* which = c.cruise_at_max ? "the fastest allowed: its best-range speed is above"
+      const char* which = c.cruise_at_max   ? "the fastest allowed: its best-range speed is above"
                           : c.cruise_at_min ? "the slowest allowed: its best-range speed is below"
                                             : "its best-range speed";
       t += fmt::format("{}range          {:.2f} km at {:.2f} m/s airspeed ({}) into a {:g} m/s headwind\n", indent,
@@ -184,13 +187,13 @@ std::string DesignJobResult::to_table() const {
   };
   if (s.design) {
     const auto& d = *s.design;
-    o += fmt::format("  objective      {:.4f} {} (bound {:.4f}, gap {:.2e})\n", s.objective, objective_def(objective).unit,
-                     s.best_bound, s.gap);
+    o += fmt::format("  objective      {:.4f} {} (bound {:.4f}, gap {:.2e})\n", s.objective,
+                     objective_def(objective).unit, s.best_bound, s.gap);
     o += design_lines(d, "  ");
     o += fmt::format("  constraints (active within {:g} of the limit)\n", active_tolerance);
     for (const auto& c : d.check.constraints) {
-      o += fmt::format("    {:<22} {:>10.4f} {} {:<10.4f} {:<16}{}\n", c.name, c.value, to_string(c.sense), c.limit, c.unit,
-                       c.active ? "  active" : (c.violation > 0 ? "  VIOLATED" : ""));
+      o += fmt::format("    {:<22} {:>10.4f} {} {:<10.4f} {:<16}{}\n", c.name, c.value, to_string(c.sense), c.limit,
+                       c.unit, c.active ? "  active" : (c.violation > 0 ? "  VIOLATED" : ""));
     }
     for (const auto& n : d.price_notes) o += "  price: " + n + "\n";
     if (s.alternatives.size() > 1) {
@@ -204,9 +207,9 @@ std::string DesignJobResult::to_table() const {
     if (!excluded.empty()) {
       o += "  better designs the constraints excluded\n";
       for (const auto& e : excluded) {
-        o += fmt::format("    {:.4f} {}  {}, {:.0f} mAh: excluded by {}{}\n", e.objective, objective_def(objective).unit,
-                         e.design.label, e.design.capacity_mAh, fmt::join(e.excluded_by, ", "),
-                         e.jointly ? " (together; none alone)" : "");
+        o += fmt::format("    {:.4f} {}  {}, {:.0f} mAh: excluded by {}{}\n", e.objective,
+                         objective_def(objective).unit, e.design.label, e.design.capacity_mAh,
+                         fmt::join(e.excluded_by, ", "), e.jointly ? " (together; none alone)" : "");
       }
     } else if (call.ok()) {
       o += "  no better design was excluded by a constraint: the objective alone decided\n";
@@ -226,8 +229,9 @@ std::string DesignJobResult::to_table() const {
       }
     }
   }
-  o += fmt::format("  search         {} nodes, {} NLP solves ({} leaves, {} node NLPs), {:.3f} s, {:.0f} combinations\n",
-                   s.nodes, s.nlp_solves(), s.leaf_solves, s.relaxation_nlps.total(), s.seconds_total, s.combinations);
+  o +=
+      fmt::format("  search         {} nodes, {} NLP solves ({} leaves, {} node NLPs), {:.3f} s, {:.0f} combinations\n",
+                  s.nodes, s.nlp_solves(), s.leaf_solves, s.relaxation_nlps.total(), s.seconds_total, s.combinations);
   for (const auto& n : s.notes) o += "  note: " + n + "\n";
   if (!defaults.empty()) {
     std::string list;
@@ -296,22 +300,23 @@ void DesignJob::solve(const DesignJobOptions& options, DesignJobResult& r) const
   if (options.solver == "bonmin") {
 #if defined(HELIODRONE_HAVE_BONMIN) && defined(HELIODRONE_HAVE_BONMIN_SOLVER)
     if (options.top > 1) {
-      r.call = make_error(ErrorCode::kInvalidInput, "--top lists the N best designs by branch-and-bound or enumeration; Bonmin gives one");
+      r.call = make_error(ErrorCode::kInvalidInput,
+                          "--top lists the N best designs by branch-and-bound or enumeration; Bonmin gives one");
       return;
     }
     if (!problem_.closed_form()) {
       // Bonmin's model is the thesis's closed form (bonmin/bonmin_solver.cpp): it would solve
       // another problem than the one the formulation states.
-      r.call = make_error(ErrorCode::kInvalidInput, fmt::format("solver bonmin flies only the thesis models ([physics] propulsion = \"thesis\", "
-                                   "[design.batteries] model = \"thesis\", no avionics_w) and hover constraints "
-                                   "(no take-off, wind or gust constraint); this problem flies {}: use bnb or enumerate",
-                                   fmt::format("propulsion {}, battery {}{}{}",
-                                               propulsion_model_name(problem_.flight_model().propulsion),
-                                               to_string(problem_.flight_model().battery),
-                                               problem_.flight_model().extra_power_w() > 0 ? ", avionics" : "",
-                                               problem_.parameters().limits.any_beyond_hover()
-                                                   ? ", constraints beyond hover"
-                                                   : "")));
+      r.call = make_error(
+          ErrorCode::kInvalidInput,
+          fmt::format(
+              "solver bonmin flies only the thesis models ([physics] propulsion = \"thesis\", "
+              "[design.batteries] model = \"thesis\", no avionics_w) and hover constraints "
+              "(no take-off, wind or gust constraint); this problem flies {}: use bnb or enumerate",
+              fmt::format("propulsion {}, battery {}{}{}", propulsion_model_name(problem_.flight_model().propulsion),
+                          to_string(problem_.flight_model().battery),
+                          problem_.flight_model().extra_power_w() > 0 ? ", avionics" : "",
+                          problem_.parameters().limits.any_beyond_hover() ? ", constraints beyond hover" : "")));
       return;
     }
     r.summary = bnb::solve_with_bonmin(problem_, so);

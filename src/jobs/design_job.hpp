@@ -35,16 +35,16 @@
 namespace heliodrone::jobs {
 
 struct HELIODRONE_EXPORT DesignJobOptions {
-  std::string solver = "bnb";   // "bnb", "enumerate", "bonmin" (when built with Bonmin)
-  std::string nlp = "ipopt";    // node NLP: "ipopt", "nlopt", "none"
+  std::string solver = "bnb";  // "bnb", "enumerate", "bonmin" (when built with Bonmin)
+  std::string nlp = "ipopt";   // node NLP: "ipopt", "nlopt", "none"
   long max_nodes = 10'000'000;
   double time_limit_s = 3600;
-  int top = 1;                  // the N best distinct designs (alternatives)
-  double active_tolerance = 1e-3;  // relative: a constraint within this of its limit is active
-  bool explain = true;          // excluded better designs; relaxations when infeasible
-  int explain_count = 5;        // excluded designs listed at most
+  int top = 1;                               // the N best distinct designs (alternatives)
+  double active_tolerance = 1e-3;            // relative: a constraint within this of its limit is active
+  bool explain = true;                       // excluded better designs; relaxations when infeasible
+  int explain_count = 5;                     // excluded designs listed at most
   std::vector<bnb::DesignPoint> incumbents;  // warm start (from a neighbouring solve)
-  std::optional<double> cutoff;               // only designs better than this
+  std::optional<double> cutoff;              // only designs better than this
   std::function<bool(const bnb::Progress&)> progress;
   // Makes the node NLP solver in place of `nlp` (bnb::SolverOptions::nlp_factory): a batch hands
   // out one long-lived Ipopt solver, whose application is set up once, instead of one per solve.
@@ -58,15 +58,15 @@ struct HELIODRONE_EXPORT DesignJobResult {
   // (kInvalidInput) or a solver this build leaves out (kUnavailable) is a call error; optimal,
   // infeasible and limit are the summary's.
   Status call;
-  std::string name, file;               // formulation
+  std::string name, file;  // formulation
   std::string catalog_dir, catalog_source;
   DesignObjective objective = DesignObjective::kMaxFlightTime;
   std::string solver, nlp;
   double active_tolerance = 1e-3;
-  bnb::Summary summary;                 // status, design, alternatives, search statistics
-  std::vector<bnb::ExcludedDesign> excluded;               // better designs the constraints excluded
-  std::vector<bnb::ConstraintRelaxation> relaxations;      // when infeasible
-  std::vector<DefaultUsed> defaults;    // formulation values not given
+  bnb::Summary summary;                                // status, design, alternatives, search statistics
+  std::vector<bnb::ExcludedDesign> excluded;           // better designs the constraints excluded
+  std::vector<bnb::ConstraintRelaxation> relaxations;  // when infeasible
+  std::vector<DefaultUsed> defaults;                   // formulation values not given
   std::vector<Override> overrides;
   std::vector<std::pair<std::string, double>> parameters;  // set on the built problem since
 
@@ -103,8 +103,10 @@ class HELIODRONE_EXPORT DesignJob {
 };
 
 // Loads the formulation (with overrides) and its catalogue (or `catalog_dir`), then runs.
-HELIODRONE_EXPORT Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
-                                     const DesignJobOptions& options, const std::string& catalog_dir = "");
+HELIODRONE_EXPORT Expected<DesignJobResult> run_design(const std::string& formulation_path,
+                                                       const std::vector<Override>& overrides,
+                                                       const DesignJobOptions& options,
+                                                       const std::string& catalog_dir = "");
 
 // `s` quoted for a POSIX shell (single quotes), for the commands the jobs print to re-run a result.
 HELIODRONE_EXPORT std::string shell_quoted(const std::string& s);

@@ -33,9 +33,12 @@ std::string value_text(ParetoObjective o, double v) {
 Outcome ParetoJobResult::outcome() const {
   if (!call) return outcome_of(call.error().code);
   switch (status()) {
-    case pareto::FrontStatus::kFront: return partial() ? Outcome::kPartial : Outcome::kDone;
-    case pareto::FrontStatus::kInfeasible: return Outcome::kInfeasible;
-    case pareto::FrontStatus::kFailed: return Outcome::kFailed;
+    case pareto::FrontStatus::kFront:
+      return partial() ? Outcome::kPartial : Outcome::kDone;
+    case pareto::FrontStatus::kInfeasible:
+      return Outcome::kInfeasible;
+    case pareto::FrontStatus::kFailed:
+      return Outcome::kFailed;
   }
   return Outcome::kFailed;
 }
@@ -91,11 +94,15 @@ json ParetoJobResult::to_json() const {
     out["infeasible_constraints"] = f.infeasible_constraints;
     out["notes"] = f.notes;
     const auto& s = f.stats;
-    out["stats"] = {{"solves", s.solves},          {"nodes", s.nodes},
-                    {"leaf_solves", s.leaf_solves}, {"node_solves", s.node_solves},
+    out["stats"] = {{"solves", s.solves},
+                    {"nodes", s.nodes},
+                    {"leaf_solves", s.leaf_solves},
+                    {"node_solves", s.node_solves},
                     {"leaf_curve_solves", s.leaf_curve_solves},
-                    {"evaluations", s.evaluations()}, {"seconds", s.seconds},
-                    {"converged", s.converged},     {"complete", s.complete},
+                    {"evaluations", s.evaluations()},
+                    {"seconds", s.seconds},
+                    {"converged", s.converged},
+                    {"complete", s.complete},
                     {"largest_gap_share", s.largest_gap_share},
                     {"stopped_by", s.stopped_by}};
   } else {
@@ -122,8 +129,11 @@ json ParetoJobResult::to_json() const {
     out["knee"] = f.knee >= 0 ? json(f.knee) : json(nullptr);
     out["combinations"] = f.combinations;
     out["notes"] = f.notes;
-    out["stats"] = {{"evaluated", f.evaluated}, {"feasible", f.feasible}, {"path_runs", f.path_runs},
-                    {"drone_solves", f.drone_solves}, {"seconds", f.seconds}};
+    out["stats"] = {{"evaluated", f.evaluated},
+                    {"feasible", f.feasible},
+                    {"path_runs", f.path_runs},
+                    {"drone_solves", f.drone_solves},
+                    {"seconds", f.seconds}};
   }
   json defs = json::object();
   for (const auto& d : defaults) defs[d.path] = d.value;
@@ -146,14 +156,16 @@ std::string ParetoJobResult::to_table() const {
   o += fmt::format("{}: Pareto front of {} -> {}", name, names, partial() ? "PARTIAL front" : pareto::to_string(st));
   if (st == pareto::FrontStatus::kFront) {
     o += fmt::format(", {} points", n);
-    if (!coupled && design.listing.listed < design.listing.found) o += fmt::format(" listed of {}", design.listing.found);
+    if (!coupled && design.listing.listed < design.listing.found)
+      o += fmt::format(" listed of {}", design.listing.found);
     o += fmt::format(", {} {}", combos, coupled ? "drones" : "combinations");
   }
   o += "\n";
   if (partial()) {
-    o += fmt::format("  PARTIAL        stopped by the {}: missing {}; the points listed are optimal, but the front "
-                     "is not complete (exit status 4)\n",
-                     design.partial.stopped_by, design.partial.missing);
+    o += fmt::format(
+        "  PARTIAL        stopped by the {}: missing {}; the points listed are optimal, but the front "
+        "is not complete (exit status 4)\n",
+        design.partial.stopped_by, design.partial.missing);
   }
   if (!catalog_dir.empty()) o += fmt::format("  catalogue      {} ({})\n", catalog_dir, catalog_source);
   if (st != pareto::FrontStatus::kFront) {
@@ -177,12 +189,15 @@ std::string ParetoJobResult::to_table() const {
                 fmt::format("{} by {}", to_string(x), constraint_def(pareto::pareto_objective_def(x).constraint).key);
       }
     }
-    o += fmt::format("  method         epsilon-constraint: {} optimised; held: {}\n", to_string(design.optimised), held);
+    o +=
+        fmt::format("  method         epsilon-constraint: {} optimised; held: {}\n", to_string(design.optimised), held);
   }
   o += fmt::format("  hypervolume    {:.6g} (reference {}; {})\n", hv.value, ref, hv.by);
   if (hv.counts_curves) {
-    o += fmt::format("                 counting the curves by their samples; the curves between them bring it to at most "
-                     "{:.6g}; the points alone {:.6g}\n", hv.upper, hv.points);
+    o += fmt::format(
+        "                 counting the curves by their samples; the curves between them bring it to at most "
+        "{:.6g}; the points alone {:.6g}\n",
+        hv.upper, hv.points);
   }
   const int knee = coupled ? coupled_front.knee : design.knee;
   auto point_values = [&](std::size_t i) {
@@ -200,14 +215,18 @@ std::string ParetoJobResult::to_table() const {
     const auto& d = design.points[i].design;
     return fmt::format("{}, {:.0f} mAh", d.label, d.capacity_mAh);
   };
-  if (knee >= 0) o += fmt::format("  knee           #{}: {}  ({})\n", knee + 1, point_values(static_cast<std::size_t>(knee)), point_label(static_cast<std::size_t>(knee)));
-  else o += "  knee           none (no point bulges toward the ideal beyond the line through the extremes)\n";
+  if (knee >= 0)
+    o += fmt::format("  knee           #{}: {}  ({})\n", knee + 1, point_values(static_cast<std::size_t>(knee)),
+                     point_label(static_cast<std::size_t>(knee)));
+  else
+    o += "  knee           none (no point bulges toward the ideal beyond the line through the extremes)\n";
   if (!coupled) {
     for (const auto& e : design.ends) o += "  end            " + e.reason + "\n";
   }
   const auto& segs = coupled ? coupled_front.segments : design.segments;
   if (!segs.empty()) {
-    o += fmt::format("  segments (along {}; the winning {})\n", to_string(objectives[0]), coupled ? "drone" : "combination");
+    o += fmt::format("  segments (along {}; the winning {})\n", to_string(objectives[0]),
+                     coupled ? "drone" : "combination");
     for (const auto& s : segs) {
       std::string span;
       for (std::size_t j = 0; j < objectives.size(); ++j) {
@@ -238,13 +257,14 @@ std::string ParetoJobResult::to_table() const {
     const auto& s = design.stats;
     o += fmt::format("  search         {} branch-and-bound solves ({} nodes, {} evaluations), {:.3f} s, {}\n", s.solves,
                      s.nodes, s.evaluations(), s.seconds,
-                     s.complete    ? std::string("complete (every point of the finite front found)")
-                     : s.converged ? fmt::format("converged (largest open gap {:.2g} of the hypervolume)", s.largest_gap_share)
-                                   : "stopped by " + s.stopped_by);
+                     s.complete ? std::string("complete (every point of the finite front found)")
+                     : s.converged
+                         ? fmt::format("converged (largest open gap {:.2g} of the hypervolume)", s.largest_gap_share)
+                         : "stopped by " + s.stopped_by);
   } else {
     const auto& f = coupled_front;
-    o += fmt::format("  search         {} grid points ({} feasible), {} path runs, {} drone solves, {:.2f} s\n", f.evaluated,
-                     f.feasible, f.path_runs, f.drone_solves, f.seconds);
+    o += fmt::format("  search         {} grid points ({} feasible), {} path runs, {} drone solves, {:.2f} s\n",
+                     f.evaluated, f.feasible, f.path_runs, f.drone_solves, f.seconds);
   }
   for (const auto& n2 : coupled ? coupled_front.notes : design.notes) o += "  note: " + n2 + "\n";
   if (!coupled && !design.points.empty()) {
@@ -310,8 +330,9 @@ Expected<std::vector<std::string>> ParetoJobResult::write_outputs(const std::str
       plot.segments = coupled_front.segments;
       plot.switches = coupled_front.switches;
       plot.knee = coupled_front.knee;
-      plot.subtitle = fmt::format("{} points over the coupled model's grid, {} drones; hypervolume {:.4g}",
-                                  coupled_front.points.size(), coupled_front.combinations, coupled_front.hypervolume.value);
+      plot.subtitle =
+          fmt::format("{} points over the coupled model's grid, {} drones; hypervolume {:.4g}",
+                      coupled_front.points.size(), coupled_front.combinations, coupled_front.hypervolume.value);
     } else {
       for (const auto& p : design.points) {
         plot.points.push_back(p.values);
@@ -320,9 +341,10 @@ Expected<std::vector<std::string>> ParetoJobResult::write_outputs(const std::str
       plot.segments = design.segments;
       plot.switches = design.switches;
       plot.knee = design.knee;
-      plot.subtitle = fmt::format("{} points, {} combinations, {} switch points; hypervolume {:.4g} ({})",
-                                  design.points.size(), design.combinations, design.switches.size(),
-                                  design.hypervolume.value, design.continuous ? "continuous capacity" : "stepped capacity");
+      plot.subtitle =
+          fmt::format("{} points, {} combinations, {} switch points; hypervolume {:.4g} ({})", design.points.size(),
+                      design.combinations, design.switches.size(), design.hypervolume.value,
+                      design.continuous ? "continuous capacity" : "stepped capacity");
     }
     pareto::write_front_plot(out, base.string(), "front", plot);
     std::vector<std::string> written;
@@ -351,9 +373,10 @@ void run_front(const Formulation& f, const Catalog* catalog, const ParetoJobOpti
   r.coupled = pareto::pareto_objective_def(r.objectives.front()).coupled;
   if (r.coupled) {
     if (!f.field) {
-      r.call = make_error(ErrorCode::kInvalidInput,
-                          "fleet-cost, field-time, drones and devices are objectives of the coupled job: the formulation "
-                          "needs [field] and [path]");
+      r.call =
+          make_error(ErrorCode::kInvalidInput,
+                     "fleet-cost, field-time, drones and devices are objectives of the coupled job: the formulation "
+                     "needs [field] and [path]");
       return;
     }
     CoupledSpec spec = f.coupled.value_or(CoupledSpec{});
@@ -379,12 +402,15 @@ void run_front(const Formulation& f, const Catalog* catalog, const ParetoJobOpti
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // What is left, at the mean time of the fleet sizes done so far.
         std::string left;
-        if (p.drones > 1 && most > p.drones) left = fmt::format(", about {:.0f} s left", s / (p.drones - 1) * (most - p.drones + 1));
-        o.progress_text(fmt::format("coupled front: fleets of {} of {} drones, {} points of this fleet ({} devices), {:.1f} s{}",
-                                    p.drones, most, p.evaluated, p.devices, s, left));
+        if (p.drones > 1 && most > p.drones)
+          left = fmt::format(", about {:.0f} s left", s / (p.drones - 1) * (most - p.drones + 1));
+        o.progress_text(
+            fmt::format("coupled front: fleets of {} of {} drones, {} points of this fleet ({} devices), {:.1f} s{}",
+                        p.drones, most, p.evaluated, p.devices, s, left));
       };
     }
-    r.coupled_front = pareto::coupled_front(field, f.field->path, spec, *sizer, r.objectives, o.front.reference, progress);
+    r.coupled_front =
+        pareto::coupled_front(field, f.field->path, spec, *sizer, r.objectives, o.front.reference, progress);
     r.coupled_front.notes.push_back(
         "a coupled front evaluates every fleet size to the end (--time-limit bounds design fronts only); on a terminal "
         "the progress line estimates what is left");

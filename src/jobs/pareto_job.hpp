@@ -20,33 +20,33 @@
 
 #include <heliodrone/export.hpp>
 
-#include "design_job.hpp"
 #include "../catalog/catalog.hpp"
 #include "../core/expected.hpp"
 #include "../formulation/formulation.hpp"
 #include "../pareto/coupled_front.hpp"
 #include "../pareto/design_front.hpp"
+#include "design_job.hpp"
 
 namespace heliodrone::jobs {
 
 struct HELIODRONE_EXPORT ParetoJobOptions {
-  std::string objectives;            // "mass,flight-time[,cost]"
-  pareto::FrontOptions front;        // points, tolerances, ranges, reference, NLP
-  std::optional<int> max_drones;     // coupled: replaces [coupled] max_drones
+  std::string objectives;         // "mass,flight-time[,cost]"
+  pareto::FrontOptions front;     // points, tolerances, ranges, reference, NLP
+  std::optional<int> max_drones;  // coupled: replaces [coupled] max_drones
   // One line of progress text (coupled fronts: the joint search).
   std::function<void(const std::string&)> progress_text;
 };
 
 struct HELIODRONE_EXPORT ParetoJobResult {
-  Status call;  // whether the call ran (DesignJobResult::call)
-  std::string name, file;                  // formulation
+  Status call;             // whether the call ran (DesignJobResult::call)
+  std::string name, file;  // formulation
   std::string catalog_dir, catalog_source;
   std::vector<DefaultUsed> defaults;
   std::vector<Override> overrides;
   bool coupled = false;
   std::vector<pareto::ParetoObjective> objectives;
-  pareto::DesignFront design;              // when !coupled
-  pareto::CoupledFront coupled_front;      // when coupled
+  pareto::DesignFront design;          // when !coupled
+  pareto::CoupledFront coupled_front;  // when coupled
 
   pareto::FrontStatus status() const { return coupled ? coupled_front.status : design.status; }
   // A design front whose search was stopped early (time limit, caller, solver limit).
@@ -62,9 +62,12 @@ struct HELIODRONE_EXPORT ParetoJobResult {
 
 // `catalog` may be null for a coupled formulation sized by the thesis's sweep. Never throws: a
 // refused input or a failure is the result's `call`.
-HELIODRONE_EXPORT ParetoJobResult run_pareto(const Formulation& formulation, const Catalog* catalog, const ParetoJobOptions& options);
+HELIODRONE_EXPORT ParetoJobResult run_pareto(const Formulation& formulation, const Catalog* catalog,
+                                             const ParetoJobOptions& options);
 // Loads the formulation (with overrides) and the catalogue it needs (or `catalog_dir`), then runs.
-HELIODRONE_EXPORT Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,
-                                     const ParetoJobOptions& options, const std::string& catalog_dir = "");
+HELIODRONE_EXPORT Expected<ParetoJobResult> run_pareto(const std::string& formulation_path,
+                                                       const std::vector<Override>& overrides,
+                                                       const ParetoJobOptions& options,
+                                                       const std::string& catalog_dir = "");
 
 }  // namespace heliodrone::jobs

@@ -77,7 +77,8 @@ PathJobResult path_unguarded(const Formulation& f, const PathJobOptions& o) {
   r.params = p;
   if (o.sweep_devices) {
     auto [from, to] = *o.sweep_devices;
-    if (from < 1 || to < from || to > 64) bad_option("--sweep-devices", fmt::format("{}..{} must be within 1..64", from, to));
+    if (from < 1 || to < from || to > 64)
+      bad_option("--sweep-devices", fmt::format("{}..{} must be within 1..64", from, to));
     r.sweep = sweep_devices(*field, p, from, to);
     return r;
   }
@@ -101,8 +102,11 @@ nlohmann::ordered_json PathJobResult::to_json() const {
     j["best_devices"] = sweep->best_devices;
     j["rows"] = nlohmann::ordered_json::array();
     for (const auto& row : sweep->rows) {
-      j["rows"].push_back({{"devices", row.devices}, {"idle_per_set_s", row.idle_per_set_s}, {"total_s", row.total_s},
-                           {"airborne_s", row.airborne_s}, {"keeps_buffer", row.keeps_buffer}});
+      j["rows"].push_back({{"devices", row.devices},
+                           {"idle_per_set_s", row.idle_per_set_s},
+                           {"total_s", row.total_s},
+                           {"airborne_s", row.airborne_s},
+                           {"keeps_buffer", row.keeps_buffer}});
     }
     return j;
   }
@@ -153,17 +157,19 @@ std::string PathJobResult::to_table() const {
                    field->heliostats.size(), field->total_area_m2(), to_string(r.scenario), r.devices, r.drones.size(),
                    to_string(r.order));
   auto row = [&](const char* label, const std::string& value) { o += fmt::format("  {:<26}{}\n", label, value); };
-  row("water per device", fmt::format("{:.2f} L (tank {:g} L; field {:.1f} L)", r.water_per_device_l, p.water_per_device_l,
-                                      r.water_total_l));
+  row("water per device", fmt::format("{:.2f} L (tank {:g} L; field {:.1f} L)", r.water_per_device_l,
+                                      p.water_per_device_l, r.water_total_l));
   row("airborne time", fmt::format("{} ({:.0f} s)", hms(r.airborne_s), r.airborne_s));
-  row("idle per set", fmt::format("{} ({:.1f} s median, {:.1f} s mean; buffer {:g} s {})", hms(r.idle_per_set_s),
-                                  r.idle_per_set_s, r.mean_idle_per_set_s, p.buffer_s, r.keeps_buffer ? "kept" : "NOT kept"));
-  row("charging", p.charging ? fmt::format("{} ({:.0f} s)", hms(r.charging_s), r.charging_s) : std::string("not simulated"));
+  row("idle per set",
+      fmt::format("{} ({:.1f} s median, {:.1f} s mean; buffer {:g} s {})", hms(r.idle_per_set_s), r.idle_per_set_s,
+                  r.mean_idle_per_set_s, p.buffer_s, r.keeps_buffer ? "kept" : "NOT kept"));
+  row("charging",
+      p.charging ? fmt::format("{} ({:.0f} s)", hms(r.charging_s), r.charging_s) : std::string("not simulated"));
   row("total time", fmt::format("{} ({:.0f} s) over {} day(s)", hms(r.total_s), r.total_s, p.cleaning_period_days));
   row("cycles per day", fmt::format("{} (airborne per day {}, {} per cycle)", r.cycles, hms(r.airborne_per_day_s),
                                     hms(r.required_flight_time_s)));
-  row("drones needed", fmt::format("{} ({:g} h a day for {} days)", r.drones_needed, p.working_hours_per_day,
-                                   p.cleaning_period_days));
+  row("drones needed",
+      fmt::format("{} ({:g} h a day for {} days)", r.drones_needed, p.working_hours_per_day, p.cleaning_period_days));
   row("sets, legs, distance", fmt::format("{} sets, {} legs, {:.2f} km", r.sets_count, r.legs, r.distance_m / 1000));
   return o;
 }

@@ -67,9 +67,10 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
       if (!ran) throw HeliodroneError(ran.error());
       const CoupledJobResult& cj = *ran;
       if (cj.status != CoupledStatus::kDesign) {
-        throw HeliodroneError(Error{cj.status == CoupledStatus::kInfeasible ? ErrorCode::kInfeasible
-                                                                            : ErrorCode::kSolverFailure,
-                                    "the coupled job found no final drone: " + cj.message, {}});
+        throw HeliodroneError(
+            Error{cj.status == CoupledStatus::kInfeasible ? ErrorCode::kInfeasible : ErrorCode::kSolverFailure,
+                  "the coupled job found no final drone: " + cj.message,
+                  {}});
       }
       const auto& pe = cj.report.loop.design;
       CoupledContext c;
@@ -103,21 +104,24 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
         any = true;
       }
       if (any) {
-        r.report.notes.push_back("each constraint's 'off' re-runs with `heliodrone design` and --set KEY=false "
-                                 "(the JSON's if_off_command)");
+        r.report.notes.push_back(
+            "each constraint's 'off' re-runs with `heliodrone design` and --set KEY=false "
+            "(the JSON's if_off_command)");
       }
     }
     if (r.coupled) {
       r.report.subject = "the coupled job's final drone";
       r.report.notes.insert(
           r.report.notes.begin(),
-          fmt::format("the coupled loop's final drone ({} iterations): {} devices, {} cycles a day, {:.2f} L per device, "
-                      "design flight time {:.0f} min; the study holds that outcome fixed",
-                      r.coupled->iterations, r.coupled->devices, r.coupled->cycles, r.coupled->water_l,
-                      r.coupled->design_flight_time_min));
+          fmt::format(
+              "the coupled loop's final drone ({} iterations): {} devices, {} cycles a day, {:.2f} L per device, "
+              "design flight time {:.0f} min; the study holds that outcome fixed",
+              r.coupled->iterations, r.coupled->devices, r.coupled->cycles, r.coupled->water_l,
+              r.coupled->design_flight_time_min));
       if (loop_leaf && !(*loop_leaf == r.report.design.point.leaf)) {
-        r.report.notes.push_back("the re-solved drone differs from the loop's (a tie in the catalogue): the study is "
-                                 "of the re-solved one");
+        r.report.notes.push_back(
+            "the re-solved drone differs from the loop's (a tie in the catalogue): the study is "
+            "of the re-solved one");
       }
     }
     return r;

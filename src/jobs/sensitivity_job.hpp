@@ -71,6 +71,6 @@ struct HELIODRONE_EXPORT SensitivityJobResult {
 // Errors: kInvalidInput (no [design]; a coupled job sized by the sweep; an unknown parameter:
 // the message lists the valid ones), kInfeasible (no design), kSolverFailure.
 HELIODRONE_EXPORT Expected<SensitivityJobResult> run_sensitivity(const Formulation& formulation, const Catalog& catalog,
-                                               const SensitivityJobOptions& options);
+                                                                 const SensitivityJobOptions& options);
 
 }  // namespace heliodrone::jobs

@@ -8,8 +8,8 @@ namespace heliodrone::jobs {
 
 const std::vector<std::string>& SweepJobResult::row_keys(bool curve) {
   static const std::vector<std::string> target_keys{
-      "target_min", "diameter_in", "pitch_in",  "battery_mAh",     "battery_g", "auw_g",
-      "rpm",        "power_w",     "current_a", "torque_nm", "flight_time_min", "feasible"};
+      "target_min", "diameter_in", "pitch_in",  "battery_mAh", "battery_g",       "auw_g",
+      "rpm",        "power_w",     "current_a", "torque_nm",   "flight_time_min", "feasible"};
   static const std::vector<std::string> curve_keys(target_keys.begin() + 1, target_keys.end());
   return curve ? curve_keys : target_keys;
 }
@@ -130,7 +130,8 @@ namespace {
 SweepJobResult sweep_unguarded(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
   Formulation f = formulation;
   if (!f.sweep) {
-    throw HeliodroneError(Error{ErrorCode::kInvalidInput, "has no [sweep] section to run", SourcePos{f.file, 0, 0, ""}});
+    throw HeliodroneError(
+        Error{ErrorCode::kInvalidInput, "has no [sweep] section to run", SourcePos{f.file, 0, 0, ""}});
   }
   if (!options.targets_min.empty()) {
     for (double t : options.targets_min) {
@@ -154,7 +155,8 @@ SweepJobResult sweep_unguarded(const Formulation& formulation, const Catalog* ca
 
 }  // namespace
 
-Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
+Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog,
+                                       const SweepJobOptions& options) {
   return guarded([&]() -> Expected<SweepJobResult> { return sweep_unguarded(formulation, catalog, options); });
 }
 

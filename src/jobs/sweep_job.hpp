@@ -37,6 +37,7 @@ struct HELIODRONE_EXPORT SweepJobResult {
 
 // `catalog` may be null when the formulation names no catalogue parts. Bad input (no [sweep], a
 // bad target) is an Error (kInvalidInput) with its position; never throws.
-HELIODRONE_EXPORT Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options);
+HELIODRONE_EXPORT Expected<SweepJobResult> run_sweep_job(const Formulation& formulation, const Catalog* catalog,
+                                                         const SweepJobOptions& options);
 
 }  // namespace heliodrone::jobs

@@ -13,8 +13,7 @@ constexpr double kMax = 1e308;
 // The table. Ranges: ratios from 1 (a thrust or current margin below 1 cannot fly), shares of a
 // rating above 0; masses, times and costs positive.
 const std::array<ConstraintDef, kNumConstraints> kTable = {{
-    {Constraint::kThrustToWeight, "thrust_to_weight", Sense::kAtLeast, "ratio", true, true, 2.0,
-     Range::closed(1, 10),
+    {Constraint::kThrustToWeight, "thrust_to_weight", Sense::kAtLeast, "ratio", true, true, 2.0, Range::closed(1, 10),
      "full-throttle thrust of one motor+propeller over its share of the weight (the thesis's 2:1 rule); "
      "default from [limits] min_thrust_to_weight"},
     {Constraint::kBatteryCurrent, "battery_current", Sense::kAtLeast, "ratio", true, true, 1.5, Range::closed(1, 10),
@@ -34,8 +33,7 @@ const std::array<ConstraintDef, kNumConstraints> kTable = {{
     {Constraint::kMaxAuw, "max_auw_g", Sense::kAtMost, "g", true, false, kNaN, Range::left_open(0, kMax),
      "all-up mass (off unless a limit is given)"},
     {Constraint::kMinFlightTime, "min_flight_time_min", Sense::kAtLeast, "min", true, false, kNaN,
-     Range::left_open(0, 1e5),
-     "hover flight time; set by required_flight_time_min for the objectives that need it"},
+     Range::left_open(0, 1e5), "hover flight time; set by required_flight_time_min for the objectives that need it"},
     {Constraint::kMaxCost, "max_cost_usd", Sense::kAtMost, "USD", true, false, kNaN, Range::left_open(0, kMax),
      "parts cost by the price model ([prices]); off unless a limit is given"},
     {Constraint::kMinPayload, "min_payload_g", Sense::kAtLeast, "g", true, false, kNaN, Range::closed(0, kMax),
@@ -145,18 +143,30 @@ void reduce_constraint(Constraint c, const DesignProperties<double>& p, double l
   const double f15 = in.thrust_factor_2to1 * std::sqrt(in.thrust_factor_2to1);
   switch (c) {
     case Constraint::kThrustToWeight:
-      if (std::isfinite(p.max_thrust_per_rotor_n)) mass_cap(p.rotors * p.max_thrust_per_rotor_n / (in.gravity_m_s2 * limit));
+      if (std::isfinite(p.max_thrust_per_rotor_n))
+        mass_cap(p.rotors * p.max_thrust_per_rotor_n / (in.gravity_m_s2 * limit));
       break;
     case Constraint::kBatteryCurrent:
       // C_rate C / 1000 >= L kc m^1.5
       r.gamma15 = std::min(r.gamma15, p.battery_max_discharge_c / (1000.0 * limit * in.kc));
       break;
-    case Constraint::kMotorCurrentHover: current_cap(p.motor_max_current_a, 1.0); break;
-    case Constraint::kMotorCurrent2to1: current_cap(p.motor_max_current_a, f15); break;
-    case Constraint::kEscCurrentHover: current_cap(p.esc_max_current_a, 1.0); break;
-    case Constraint::kEscCurrent2to1: current_cap(p.esc_max_current_a, f15); break;
-    case Constraint::kCellVoltage: break;  // a compatibility of the items, checked when they are chosen
-    case Constraint::kMaxAuw: mass_cap(limit / 1000.0); break;
+    case Constraint::kMotorCurrentHover:
+      current_cap(p.motor_max_current_a, 1.0);
+      break;
+    case Constraint::kMotorCurrent2to1:
+      current_cap(p.motor_max_current_a, f15);
+      break;
+    case Constraint::kEscCurrentHover:
+      current_cap(p.esc_max_current_a, 1.0);
+      break;
+    case Constraint::kEscCurrent2to1:
+      current_cap(p.esc_max_current_a, f15);
+      break;
+    case Constraint::kCellVoltage:
+      break;  // a compatibility of the items, checked when they are chosen
+    case Constraint::kMaxAuw:
+      mass_cap(limit / 1000.0);
+      break;
     case Constraint::kMinFlightTime:
       // DoD 3.6 C / (kc m^1.5) >= 60 L
       r.gamma15 = std::min(r.gamma15, in.depth_of_discharge * 3.6 / (60.0 * limit * in.kc));
@@ -206,7 +216,8 @@ void reduce_constraint(Constraint c, const DesignProperties<double>& p, double l
     case Constraint::kTakeoffEscCurrent:
     case Constraint::kTakeoffBatteryCurrent:
     case Constraint::kMinWindFlightTime:
-    case Constraint::kMinRange: break;  // left out of the closed form (needs_flight_state)
+    case Constraint::kMinRange:
+      break;  // left out of the closed form (needs_flight_state)
   }
 }
 

@@ -45,12 +45,12 @@ enum class Constraint {
                        // not move the "2:1 point" of the current checks (a Pareto axis, not a design rule)
   // Flight beyond hover (take-off, gusts, wind; off unless a formulation asks; settings in
   // [design.flight], model/flight_model.hpp FlightBeyondHover):
-  kTakeoffMotorCurrent,   // motor current in the take-off climb over the motor's rating <= limit
-  kTakeoffEscCurrent,     // the same over the ESC's burst rating (continuous when none is stated) <= limit
-  kTakeoffBatteryCurrent, // burst C-rating x capacity over the pack current in the climb >= limit
-  kGustThrustMargin,      // full-throttle thrust over the thrust to hold position in wind + gust >= limit
-  kMinWindFlightTime,     // flight time holding position in the steady wind >= limit [min]
-  kMinRange,              // level-flight distance on a full battery at the best cruise speed >= limit [km]
+  kTakeoffMotorCurrent,    // motor current in the take-off climb over the motor's rating <= limit
+  kTakeoffEscCurrent,      // the same over the ESC's burst rating (continuous when none is stated) <= limit
+  kTakeoffBatteryCurrent,  // burst C-rating x capacity over the pack current in the climb >= limit
+  kGustThrustMargin,       // full-throttle thrust over the thrust to hold position in wind + gust >= limit
+  kMinWindFlightTime,      // flight time holding position in the steady wind >= limit [min]
+  kMinRange,               // level-flight distance on a full battery at the best cruise speed >= limit [km]
 };
 inline constexpr int kNumConstraints = 19;
 
@@ -74,10 +74,10 @@ const char* to_string(Sense s);  // ">=", "<="
 
 struct ConstraintDef {
   Constraint id;
-  const char* key;       // [design.constraints] key and report name
+  const char* key;  // [design.constraints] key and report name
   Sense sense;
-  const char* unit;      // of value and limit
-  bool has_limit;        // false: a switch only (cell_voltage)
+  const char* unit;  // of value and limit
+  bool has_limit;    // false: a switch only (cell_voltage)
   bool default_on;
   double default_limit;  // NaN when there is none (the constraint is then off until a limit is given)
   Range limit_range;     // allowed limits
@@ -93,7 +93,7 @@ inline bool is_lower_limit(Constraint c) { return constraint_def(c).sense == Sen
 struct ConstraintSetting {
   bool enabled = false;
   double limit = std::numeric_limits<double>::quiet_NaN();  // in the constraint's unit
-  SourcePos where;  // where the formulation set it (empty: the table's default)
+  SourcePos where;                                          // where the formulation set it (empty: the table's default)
 };
 
 // The switch and limit of every constraint. Starts from the table's defaults.
@@ -139,16 +139,24 @@ bool applies(Constraint c, const DesignProperties<T>& p) {
   auto finite = [](const T& v) { return std::isfinite(value_of(v)); };
   switch (c) {
     case Constraint::kThrustToWeight:
-    case Constraint::kMinThrustMargin: return finite(p.max_thrust_per_rotor_n);
+    case Constraint::kMinThrustMargin:
+      return finite(p.max_thrust_per_rotor_n);
     case Constraint::kMotorCurrentHover:
-    case Constraint::kMotorCurrent2to1: return finite(p.motor_max_current_a);
+    case Constraint::kMotorCurrent2to1:
+      return finite(p.motor_max_current_a);
     case Constraint::kEscCurrentHover:
-    case Constraint::kEscCurrent2to1: return finite(p.esc_max_current_a);
-    case Constraint::kTakeoffMotorCurrent: return finite(p.motor_max_current_a);
-    case Constraint::kTakeoffEscCurrent: return finite(p.esc_burst_current_a);
-    case Constraint::kGustThrustMargin: return finite(p.max_thrust_per_rotor_n);
-    case Constraint::kCellVoltage: return false;
-    default: return true;
+    case Constraint::kEscCurrent2to1:
+      return finite(p.esc_max_current_a);
+    case Constraint::kTakeoffMotorCurrent:
+      return finite(p.motor_max_current_a);
+    case Constraint::kTakeoffEscCurrent:
+      return finite(p.esc_burst_current_a);
+    case Constraint::kGustThrustMargin:
+      return finite(p.max_thrust_per_rotor_n);
+    case Constraint::kCellVoltage:
+      return false;
+    default:
+      return true;
   }
 }
 
@@ -156,25 +164,44 @@ bool applies(Constraint c, const DesignProperties<T>& p) {
 template <class T>
 T constraint_value(Constraint c, const DesignProperties<T>& p, const DesignState<T>& s) {
   switch (c) {
-    case Constraint::kThrustToWeight: return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
-    case Constraint::kBatteryCurrent: return s.battery_max_current_a / s.battery_current_a;
-    case Constraint::kMotorCurrentHover: return s.motor_current_a / p.motor_max_current_a;
-    case Constraint::kMotorCurrent2to1: return s.motor_current_2to1_a / p.motor_max_current_a;
-    case Constraint::kEscCurrentHover: return s.motor_current_a / p.esc_max_current_a;
-    case Constraint::kEscCurrent2to1: return s.motor_current_2to1_a / p.esc_max_current_a;
-    case Constraint::kCellVoltage: return T(std::numeric_limits<double>::quiet_NaN());
-    case Constraint::kMaxAuw: return s.auw_kg * 1000.0;
-    case Constraint::kMinFlightTime: return s.flight_time_s / 60.0;
-    case Constraint::kMaxCost: return s.cost_usd;
-    case Constraint::kMinPayload: return s.payload_kg * 1000.0;
-    case Constraint::kMaxEmptyMass: return (s.auw_kg - s.payload_kg) * 1000.0;
-    case Constraint::kMinThrustMargin: return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
-    case Constraint::kTakeoffMotorCurrent: return s.takeoff_motor_current_a / p.motor_max_current_a;
-    case Constraint::kTakeoffEscCurrent: return s.takeoff_motor_current_a / p.esc_burst_current_a;
-    case Constraint::kTakeoffBatteryCurrent: return s.battery_burst_current_a / s.takeoff_battery_current_a;
-    case Constraint::kGustThrustMargin: return p.rotors * p.max_thrust_per_rotor_n / s.gust_thrust_n;
-    case Constraint::kMinWindFlightTime: return s.wind_flight_time_s / 60.0;
-    case Constraint::kMinRange: return s.range_m / 1000.0;
+    case Constraint::kThrustToWeight:
+      return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
+    case Constraint::kBatteryCurrent:
+      return s.battery_max_current_a / s.battery_current_a;
+    case Constraint::kMotorCurrentHover:
+      return s.motor_current_a / p.motor_max_current_a;
+    case Constraint::kMotorCurrent2to1:
+      return s.motor_current_2to1_a / p.motor_max_current_a;
+    case Constraint::kEscCurrentHover:
+      return s.motor_current_a / p.esc_max_current_a;
+    case Constraint::kEscCurrent2to1:
+      return s.motor_current_2to1_a / p.esc_max_current_a;
+    case Constraint::kCellVoltage:
+      return T(std::numeric_limits<double>::quiet_NaN());
+    case Constraint::kMaxAuw:
+      return s.auw_kg * 1000.0;
+    case Constraint::kMinFlightTime:
+      return s.flight_time_s / 60.0;
+    case Constraint::kMaxCost:
+      return s.cost_usd;
+    case Constraint::kMinPayload:
+      return s.payload_kg * 1000.0;
+    case Constraint::kMaxEmptyMass:
+      return (s.auw_kg - s.payload_kg) * 1000.0;
+    case Constraint::kMinThrustMargin:
+      return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
+    case Constraint::kTakeoffMotorCurrent:
+      return s.takeoff_motor_current_a / p.motor_max_current_a;
+    case Constraint::kTakeoffEscCurrent:
+      return s.takeoff_motor_current_a / p.esc_burst_current_a;
+    case Constraint::kTakeoffBatteryCurrent:
+      return s.battery_burst_current_a / s.takeoff_battery_current_a;
+    case Constraint::kGustThrustMargin:
+      return p.rotors * p.max_thrust_per_rotor_n / s.gust_thrust_n;
+    case Constraint::kMinWindFlightTime:
+      return s.wind_flight_time_s / 60.0;
+    case Constraint::kMinRange:
+      return s.range_m / 1000.0;
   }
   return T(0.0);
 }
@@ -189,20 +216,30 @@ T constraint_row(Constraint c, const DesignProperties<T>& p, const DesignState<T
     case Constraint::kThrustToWeight:
       // In newtons per rotor, scaled by the weight of scale.mass_kg shared by the rotors.
       return (limit * s.thrust_per_rotor_n - p.max_thrust_per_rotor_n) * p.rotors / (9.81 * scale.mass_kg);
-    case Constraint::kBatteryCurrent: return (limit * s.battery_current_a - s.battery_max_current_a) / scale.current_a;
-    case Constraint::kMotorCurrentHover: return (s.motor_current_a - limit * p.motor_max_current_a) / scale.current_a;
-    case Constraint::kMotorCurrent2to1: return (s.motor_current_2to1_a - limit * p.motor_max_current_a) / scale.current_a;
-    case Constraint::kEscCurrentHover: return (s.motor_current_a - limit * p.esc_max_current_a) / scale.current_a;
-    case Constraint::kEscCurrent2to1: return (s.motor_current_2to1_a - limit * p.esc_max_current_a) / scale.current_a;
-    case Constraint::kCellVoltage: return T(0.0);
-    case Constraint::kMaxAuw: return (s.auw_kg - limit / 1000.0) / scale.mass_kg;
+    case Constraint::kBatteryCurrent:
+      return (limit * s.battery_current_a - s.battery_max_current_a) / scale.current_a;
+    case Constraint::kMotorCurrentHover:
+      return (s.motor_current_a - limit * p.motor_max_current_a) / scale.current_a;
+    case Constraint::kMotorCurrent2to1:
+      return (s.motor_current_2to1_a - limit * p.motor_max_current_a) / scale.current_a;
+    case Constraint::kEscCurrentHover:
+      return (s.motor_current_a - limit * p.esc_max_current_a) / scale.current_a;
+    case Constraint::kEscCurrent2to1:
+      return (s.motor_current_2to1_a - limit * p.esc_max_current_a) / scale.current_a;
+    case Constraint::kCellVoltage:
+      return T(0.0);
+    case Constraint::kMaxAuw:
+      return (s.auw_kg - limit / 1000.0) / scale.mass_kg;
     case Constraint::kMinFlightTime:
       // t >= L  <=>  60 L I - t I <= 0, and t I is linear in capacity.
       return (60.0 * limit * s.battery_current_a - s.flight_time_s * s.battery_current_a) / (scale.current_a * 60.0);
-    case Constraint::kMaxCost: return (s.cost_usd - limit) / scale.cost_usd;
-    case Constraint::kMinPayload: return (limit / 1000.0 - s.payload_kg) / scale.mass_kg;
+    case Constraint::kMaxCost:
+      return (s.cost_usd - limit) / scale.cost_usd;
+    case Constraint::kMinPayload:
+      return (limit / 1000.0 - s.payload_kg) / scale.mass_kg;
     // Affine in capacity: the mass without payload does not depend on the extra payload.
-    case Constraint::kMaxEmptyMass: return (s.auw_kg - s.payload_kg - limit / 1000.0) / scale.mass_kg;
+    case Constraint::kMaxEmptyMass:
+      return (s.auw_kg - s.payload_kg - limit / 1000.0) / scale.mass_kg;
     case Constraint::kMinThrustMargin:
       return (limit * s.thrust_per_rotor_n - p.max_thrust_per_rotor_n) * p.rotors / (9.81 * scale.mass_kg);
     case Constraint::kTakeoffMotorCurrent:
@@ -215,7 +252,8 @@ T constraint_row(Constraint c, const DesignProperties<T>& p, const DesignState<T
       // sqrt(W^2 + D^2) is convex in the mass.
       return (limit * s.gust_thrust_n - p.rotors * p.max_thrust_per_rotor_n) / (9.81 * scale.mass_kg);
     case Constraint::kMinWindFlightTime:
-      return (60.0 * limit * s.battery_current_a - s.wind_flight_time_s * s.battery_current_a) / (scale.current_a * 60.0);
+      return (60.0 * limit * s.battery_current_a - s.wind_flight_time_s * s.battery_current_a) /
+             (scale.current_a * 60.0);
     case Constraint::kMinRange:
       // Only in the leaf NLP (needs_flight_state), which needs no convexity: relative shortfall.
       return (limit - s.range_m / 1000.0) / limit;
@@ -257,8 +295,8 @@ struct ReducedLimits {
 };
 
 struct ReductionInputs {
-  double km = 0;                // motor current per kg^1.5 [A]
-  double kc = 0;                // battery current per kg^1.5 [A]
+  double km = 0;  // motor current per kg^1.5 [A]
+  double kc = 0;  // battery current per kg^1.5 [A]
   double thrust_factor_2to1 = 2;
   double depth_of_discharge = 1;
   double gravity_m_s2 = 9.81;

@@ -14,13 +14,13 @@ namespace heliodrone {
 
 template <class T>
 struct DesignProperties : HoverProperties<T> {
-  T device_payload_kg = 0;    // devices and their water (mass_fixed_kg includes it)
-  T cost_fixed_usd = 0;       // every part but the battery
+  T device_payload_kg = 0;  // devices and their water (mass_fixed_kg includes it)
+  T cost_fixed_usd = 0;     // every part but the battery
   T battery_usd_per_mAh = 0;
   // Flight beyond hover (model/flight_model.hpp FlightBeyondHover; only the constraints that ask read them):
-  T gust_drag_n = 0;                       // airframe drag at wind + gust speed (fixed for a problem)
-  T esc_burst_current_a = kUnlimited;      // the ESC's burst rating, its continuous one when none is stated
-  T battery_burst_discharge_c = 25;        // the pack's burst C-rating, its continuous one when none is stated
+  T gust_drag_n = 0;                   // airframe drag at wind + gust speed (fixed for a problem)
+  T esc_burst_current_a = kUnlimited;  // the ESC's burst rating, its continuous one when none is stated
+  T battery_burst_discharge_c = 25;    // the pack's burst C-rating, its continuous one when none is stated
 };
 
 template <class T>

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "../core/error.hpp"
 #include "constraints.hpp"
 #include "objectives.hpp"
 #include "parameters.hpp"
-#include "../core/error.hpp"
 
 namespace heliodrone {
 
@@ -55,7 +55,7 @@ struct BatterySelection {
   // "catalog" (families fitted per cell count to the catalogue's packs), "thesis-12s", and the
   // names of the formulation's own lines ([design.batteries.lines.NAME]).
   std::vector<std::string> families = {"catalog"};
-  std::vector<int> cells;  // only these cell counts (empty: all)
+  std::vector<int> cells;                 // only these cell counts (empty: all)
   std::optional<double> max_discharge_c;  // overrides every family's C-rating
   double capacity_min_mAh = 1000;
   double capacity_max_mAh = 60000;
@@ -77,10 +77,10 @@ struct PairingRule {
 };
 
 struct DesignPayload {
-  double device_g = 2000;           // one cleaning device
-  double water_g = 1000;            // water per device
-  std::vector<int> devices = {1};   // devices carried at once (a choice)
-  double max_extra_g = 50000;       // max-payload: upper bound on payload beyond the devices
+  double device_g = 2000;          // one cleaning device
+  double water_g = 1000;           // water per device
+  std::vector<int> devices = {1};  // devices carried at once (a choice)
+  double max_extra_g = 50000;      // max-payload: upper bound on payload beyond the devices
 };
 
 struct DesignSpec {

@@ -12,9 +12,12 @@ const char* to_string(BatteryKind kind) { return kind == BatteryKind::kLipo ? "l
 
 const char* propulsion_model_name(PropulsionKind kind) {
   switch (kind) {
-    case PropulsionKind::kMomentum: return "thesis";
-    case PropulsionKind::kData: return "data";
-    case PropulsionKind::kMotor: return "motor";
+    case PropulsionKind::kMomentum:
+      return "thesis";
+    case PropulsionKind::kData:
+      return "data";
+    case PropulsionKind::kMotor:
+      return "motor";
   }
   return "unknown";
 }
@@ -128,8 +131,8 @@ FlightPoint<double> optimistic_point(const FlightLeaf& leaf, double cap_lo_mAh, 
   if (!out.ok) return out;
   const auto& p = leaf.props;
   auto& s = out.state;
-  const double per_ah = cap_lo_mAh > 0 ? s.flight_time_s / (cap_lo_mAh * 1e-3)
-                                       : detail::pack_at(leaf, out.power_w).time_s_per_ah;
+  const double per_ah =
+      cap_lo_mAh > 0 ? s.flight_time_s / (cap_lo_mAh * 1e-3) : detail::pack_at(leaf, out.power_w).time_s_per_ah;
   s.flight_time_s = per_ah * cap_hi_mAh * 1e-3;
   s.battery_max_current_a = p.battery_max_discharge_c * cap_hi_mAh * 1e-3;
   s.battery_burst_current_a = p.battery_burst_discharge_c * cap_hi_mAh * 1e-3;

@@ -81,10 +81,10 @@ const char* propulsion_model_name(PropulsionKind kind);
 
 // Settings of flight beyond hover ([design.flight]); read only by the constraints that use them.
 struct FlightBeyondHover {
-  double climb_rate_m_s = 0;     // take-off climb (take-off constraints)
-  double wind_m_s = 0;           // steady wind the drone holds position in
-  double gust_m_s = 0;           // on top of the wind (gust margin)
-  double frontal_area_m2 = 0;    // airframe drag: 0.5 rho V^2 C_D S
+  double climb_rate_m_s = 0;   // take-off climb (take-off constraints)
+  double wind_m_s = 0;         // steady wind the drone holds position in
+  double gust_m_s = 0;         // on top of the wind (gust margin)
+  double frontal_area_m2 = 0;  // airframe drag: 0.5 rho V^2 C_D S
   double drag_coefficient = 0;
   double cruise_speed_min_m_s = 0;  // the airspeeds the range constraint's cruise may take
   double cruise_speed_max_m_s = 0;
@@ -101,8 +101,8 @@ struct FlightBeyondHover {
 struct FlightModel {
   PropulsionKind propulsion = PropulsionKind::kMomentum;  // structure: the items' models
   BatteryKind battery = BatteryKind::kThesis;
-  double avionics_w = 0;              // at the battery terminals, all flight
-  double payload_electronics_w = 0;   // what the payload draws from the drone's battery
+  double avionics_w = 0;               // at the battery terminals, all flight
+  double payload_electronics_w = 0;    // what the payload draws from the drone's battery
   double cell_resistance_ohm = 0.003;  // lipo
   double cutoff_cell_voltage_v = 3.3;  // lipo, loaded
   double esc_efficiency = 0.95;        // motor model (and its fit): structure
@@ -143,7 +143,7 @@ struct FlightLeaf {
   double climb_rate_m_s = 0;
   bool wind = false;
   double wind_m_s = 0, wind_drag_n = 0;
-  double profile_share = 0;    // phi
+  double profile_share = 0;       // phi
   double drive_efficiency = 0.9;  // eta
   // Range (min_range_km): level flight at the best airspeed in [cruise_speed_min, _max] into a
   // headwind, airframe drag 0.5 rho V^2 f (f = C_D S). The speed search stops as soon as a speed
@@ -157,14 +157,14 @@ struct FlightLeaf {
 
 template <class S>
 struct FlightPoint {
-  bool ok = false;          // false: the pack cannot deliver the power, or the model has no answer
-  std::string why;          // when !ok
+  bool ok = false;            // false: the pack cannot deliver the power, or the model has no answer
+  std::string why;            // when !ok
   DesignProperties<S> props;  // the leaf's, with the state's full-throttle thrust
   DesignState<S> state;
-  S power_w = 0;            // at the battery terminals
-  S end_voltage_v = 0;      // loaded, at the end of the flight
-  S wind_time_s_per_ah = 0; // holding position in the wind (FlightLeaf::wind)
-  double cruise_speed_m_s = 0;       // the airspeed state.range_m is flown at (FlightLeaf::cruise)
+  S power_w = 0;                // at the battery terminals
+  S end_voltage_v = 0;          // loaded, at the end of the flight
+  S wind_time_s_per_ah = 0;     // holding position in the wind (FlightLeaf::wind)
+  double cruise_speed_m_s = 0;  // the airspeed state.range_m is flown at (FlightLeaf::cruise)
 };
 
 namespace detail {

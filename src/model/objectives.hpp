@@ -24,10 +24,10 @@ inline constexpr int kNumObjectives = 7;
 
 struct ObjectiveDef {
   DesignObjective id;
-  const char* name;         // formulation value and report name
+  const char* name;  // formulation value and report name
   bool maximised;
-  const char* unit;         // of the objective's value
-  bool needs_flight_time;   // a required flight time must be given
+  const char* unit;        // of the objective's value
+  bool needs_flight_time;  // a required flight time must be given
   const char* meaning;
 };
 
@@ -46,13 +46,19 @@ template <class T>
 T objective_value(DesignObjective o, const DesignProperties<T>& p, const DesignState<T>& s) {
   switch (o) {
     case DesignObjective::kMaxFlightTime:
-    case DesignObjective::kMaxScreeningScore: return s.flight_time_s / 60.0;
-    case DesignObjective::kMinMass: return s.auw_kg;
-    case DesignObjective::kMinCost: return s.cost_usd;
-    case DesignObjective::kMaxPayload: return s.payload_kg;
-    case DesignObjective::kMinEmptyMass: return s.auw_kg - s.payload_kg;
+    case DesignObjective::kMaxScreeningScore:
+      return s.flight_time_s / 60.0;
+    case DesignObjective::kMinMass:
+      return s.auw_kg;
+    case DesignObjective::kMinCost:
+      return s.cost_usd;
+    case DesignObjective::kMaxPayload:
+      return s.payload_kg;
+    case DesignObjective::kMinEmptyMass:
+      return s.auw_kg - s.payload_kg;
     // Infinite when the catalogue states no thrust: bnb::Problem refuses this objective then.
-    case DesignObjective::kMaxThrustMargin: return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
+    case DesignObjective::kMaxThrustMargin:
+      return p.max_thrust_per_rotor_n / s.thrust_per_rotor_n;
   }
   return T(0.0);
 }

@@ -46,7 +46,8 @@ const Scalar kScalars[] = {
      HD_REF(p.capacity_step_mAh)},
     {"design.pairing.loaded_rpm_fraction", "", Range::left_open(0, 1), "rule pairing: loaded rpm over Kv x V",
      HD_REF(p.loaded_rpm_fraction)},
-    {"physics.air_density_kg_m3", "kg/m^3", Range::left_open(0, 10), "air density", HD_REF(p.physics.air_density_kg_m3)},
+    {"physics.air_density_kg_m3", "kg/m^3", Range::left_open(0, 10), "air density",
+     HD_REF(p.physics.air_density_kg_m3)},
     {"physics.gravity_m_s2", "m/s^2", Range::left_open(0, 30), "gravity", HD_REF(p.physics.gravity_m_s2)},
     {"physics.lift_curve_slope_per_rad", "1/rad", Range::left_open(0, 10), "blade lift-curve slope",
      HD_REF(p.physics.lift_curve_slope_per_rad)},
@@ -54,8 +55,10 @@ const Scalar kScalars[] = {
     {"physics.solidity", "", Range::left_open(0, 1), "rotor solidity", HD_REF(p.physics.solidity)},
     {"physics.cell_voltage_nominal_v", "V", Range::left_open(0, 5), "nominal cell voltage",
      HD_REF(p.physics.cell_voltage_nominal_v)},
-    {"physics.cell_voltage_max_v", "V", Range::left_open(0, 5), "full cell voltage", HD_REF(p.physics.cell_voltage_max_v)},
-    {"physics.cell_voltage_min_v", "V", Range::left_open(0, 5), "empty cell voltage", HD_REF(p.physics.cell_voltage_min_v)},
+    {"physics.cell_voltage_max_v", "V", Range::left_open(0, 5), "full cell voltage",
+     HD_REF(p.physics.cell_voltage_max_v)},
+    {"physics.cell_voltage_min_v", "V", Range::left_open(0, 5), "empty cell voltage",
+     HD_REF(p.physics.cell_voltage_min_v)},
     {"physics.motor_current_share", "", Range::left_open(0, 1), "share of battery current reaching the motors",
      HD_REF(p.physics.motor_current_share)},
     {"physics.depth_of_discharge", "", Range::left_open(0, 1), "usable share of capacity",
@@ -160,8 +163,8 @@ std::string validate_limits(const ConstraintLimits& limits, const FlightModel& f
   // A constraint beyond hover switched on by a parameter (a --set, a batch case) on a problem
   // whose formulation gave none of its [design.flight] settings would run on zeros: refused.
   const auto& b = flight.beyond;
-  for (Constraint c : {Constraint::kTakeoffMotorCurrent, Constraint::kTakeoffEscCurrent,
-                       Constraint::kTakeoffBatteryCurrent}) {
+  for (Constraint c :
+       {Constraint::kTakeoffMotorCurrent, Constraint::kTakeoffEscCurrent, Constraint::kTakeoffBatteryCurrent}) {
     if (limits.on(c) && !(b.climb_rate_m_s > 0)) {
       return fmt::format("design.constraints.{} needs [design.flight] climb_rate_m_s in the formulation",
                          constraint_def(c).key);
@@ -172,9 +175,10 @@ std::string validate_limits(const ConstraintLimits& limits, const FlightModel& f
   }
   for (Constraint c : {Constraint::kGustThrustMargin, Constraint::kMinWindFlightTime, Constraint::kMinRange}) {
     if (limits.on(c) && !(b.frontal_area_m2 > 0 && b.drag_coefficient > 0)) {
-      return fmt::format("design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
-                         "formulation",
-                         constraint_def(c).key);
+      return fmt::format(
+          "design.constraints.{} needs [design.flight] frontal_area_m2 and drag_coefficient in the "
+          "formulation",
+          constraint_def(c).key);
     }
   }
   return "";
@@ -184,7 +188,8 @@ std::string validate(const DesignParameters& p) {
   auto& mp = const_cast<DesignParameters&>(p);
   for (const auto& s : kScalars) {
     const double v = s.ref(mp);
-    if (!s.range.contains(v)) return fmt::format("{} = {} is out of range, must be in {}", s.path, v, s.range.to_string());
+    if (!s.range.contains(v))
+      return fmt::format("{} = {} is out of range, must be in {}", s.path, v, s.range.to_string());
   }
   if (p.capacity_max_mAh < p.capacity_min_mAh) {
     return fmt::format("design.batteries.capacity_max_mAh = {} is below capacity_min_mAh = {}", p.capacity_max_mAh,
@@ -200,9 +205,10 @@ std::string validate(const DesignParameters& p) {
   if (auto why = validate_limits(p.limits, p.flight); !why.empty()) return why;
   for (const auto& line : p.lines) {
     if (!(line.slope_g_per_mAh > 0) || !(line.intercept_g >= 0) || !(line.max_discharge_c > 0)) {
-      return fmt::format("design.batteries.lines.{}: slope_g_per_mAh and max_discharge_c must be > 0 and intercept_g "
-                         ">= 0",
-                         line.name);
+      return fmt::format(
+          "design.batteries.lines.{}: slope_g_per_mAh and max_discharge_c must be > 0 and intercept_g "
+          ">= 0",
+          line.name);
     }
   }
   return "";
@@ -245,13 +251,15 @@ std::optional<double> get_parameter(const DesignParameters& p, std::string_view 
 std::string set_parameter(DesignParameters& p, std::string_view path, double value) {
   if (!std::isfinite(value)) return fmt::format("{} = {} is not a finite number", path, value);
   if (const Scalar* s = find_scalar(path)) {
-    if (!s->range.contains(value)) return fmt::format("{} = {} is out of range, must be in {}", path, value, s->range.to_string());
+    if (!s->range.contains(value))
+      return fmt::format("{} = {} is out of range, must be in {}", path, value, s->range.to_string());
     s->ref(p) = value;
     return "";
   }
   if (auto c = constraint_of(path)) {
     if (!p.limits.enable(*c, value).empty()) {
-      return fmt::format("{} = {} is out of range, must be in {}", path, value, constraint_def(*c).limit_range.to_string());
+      return fmt::format("{} = {} is out of range, must be in {}", path, value,
+                         constraint_def(*c).limit_range.to_string());
     }
     return "";
   }

@@ -22,23 +22,23 @@
 
 #include "../core/error.hpp"
 #include "../core/range.hpp"
+#include "../physics/constants.hpp"
 #include "constraints.hpp"
 #include "flight_model.hpp"
 #include "objectives.hpp"
 #include "prices.hpp"
-#include "../physics/constants.hpp"
 
 namespace heliodrone {
 
 // Frame and other fixed masses of a catalogue design.
 struct DesignMasses {
   bool frame_from_diameter = false;
-  double frame_g = 0;            // fixed frame, flight controller and cabling
-  double hub_g = 0;              // from-diameter: centre plate, FC, cabling
-  double tube_g_per_m = 45;      // from-diameter: arm tube linear mass
+  double frame_g = 0;        // fixed frame, flight controller and cabling
+  double hub_g = 0;          // from-diameter: centre plate, FC, cabling
+  double tube_g_per_m = 45;  // from-diameter: arm tube linear mass
   double tubes_per_arm = 1;
   double tip_clearance = 0.1;
-  double fixed_g = 0;            // anything else carried (avionics, landing gear)
+  double fixed_g = 0;  // anything else carried (avionics, landing gear)
 };
 
 // A battery family of the formulation's own: a straight line of pack mass in capacity.
@@ -69,8 +69,8 @@ struct DesignParameters {
   double capacity_min_mAh = 1000, capacity_max_mAh = 60000, capacity_step_mAh = 0;
   std::optional<double> max_discharge_c;  // overrides every family's C-rating
   bool allow_extrapolation = false;
-  std::vector<BatteryLine> lines;         // the formulation's own battery lines (by name)
-  double loaded_rpm_fraction = 0.8;       // rule pairing
+  std::vector<BatteryLine> lines;    // the formulation's own battery lines (by name)
+  double loaded_rpm_fraction = 0.8;  // rule pairing
   std::vector<double> screening_capacities_mAh;
 };
 

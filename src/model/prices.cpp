@@ -5,7 +5,8 @@
 namespace heliodrone {
 
 Price motor_price_by_mass(double mass_g, const PriceRules& r) {
-  return {r.motor_usd_per_g * mass_g, true, fmt::format("estimated: {:.0f} g x {:.4g} USD/g", mass_g, r.motor_usd_per_g)};
+  return {r.motor_usd_per_g * mass_g, true,
+          fmt::format("estimated: {:.0f} g x {:.4g} USD/g", mass_g, r.motor_usd_per_g)};
 }
 
 Price propeller_price_by_diameter(double diameter_in, const PriceRules& r) {

@@ -14,14 +14,14 @@
 namespace heliodrone {
 
 struct PriceRules {
-  double motor_usd_per_g = 350.0 / 772;           // a motor without a catalogue price, by its mass
-  double motor_usd = 350;                          // a motor of unknown mass (a fixed-mass build)
-  double propeller_usd_per_in = 622.0 / 4 / 28;   // one propeller without a price, by its diameter
-  double esc_usd = 50;                             // an ESC without a price
-  double battery_usd_per_mAh = 800.0 / 29000;      // a battery family without pack prices
-  double frame_usd = 80;                           // frame, flight controller, cabling
-  double device_usd = 1500;                        // one cleaning device (no figure in the thesis)
-  double station_usd = 5000;                       // one station inside the field (an assumption)
+  double motor_usd_per_g = 350.0 / 772;          // a motor without a catalogue price, by its mass
+  double motor_usd = 350;                        // a motor of unknown mass (a fixed-mass build)
+  double propeller_usd_per_in = 622.0 / 4 / 28;  // one propeller without a price, by its diameter
+  double esc_usd = 50;                           // an ESC without a price
+  double battery_usd_per_mAh = 800.0 / 29000;    // a battery family without pack prices
+  double frame_usd = 80;                         // frame, flight controller, cabling
+  double device_usd = 1500;                      // one cleaning device (no figure in the thesis)
+  double station_usd = 5000;                     // one station inside the field (an assumption)
   bool operator==(const PriceRules&) const = default;
 };
 

@@ -34,17 +34,22 @@ struct FinalPoint {
 // step back (or stop with an evaluation error at the start point).
 class TnlpAdapter : public Ipopt::TNLP {
  public:
-  TnlpAdapter(const NlpProblem& problem, std::span<const double> x0, const NlpOptions& options,
-              FinalPoint& final_point)
-      : problem_(problem), options_(options), final_(final_point),
-        n_(problem.num_variables()), m_(problem.num_constraints()), x0_(x0.begin(), x0.end()),
-        x_lower_(n_), x_upper_(n_), g_lower_(m_), g_upper_(m_) {
+  TnlpAdapter(const NlpProblem& problem, std::span<const double> x0, const NlpOptions& options, FinalPoint& final_point)
+      : problem_(problem),
+        options_(options),
+        final_(final_point),
+        n_(problem.num_variables()),
+        m_(problem.num_constraints()),
+        x0_(x0.begin(), x0.end()),
+        x_lower_(n_),
+        x_upper_(n_),
+        g_lower_(m_),
+        g_upper_(m_) {
     problem_.bounds(x_lower_, x_upper_, g_lower_, g_upper_);
     detail::clip_into_bounds(x0_, x_lower_, x_upper_);
   }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = n_;
     m = m_;
     nnz_jac_g = n_ * m_;
@@ -62,13 +67,15 @@ class TnlpAdapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
-                          Index m, bool init_lambda, Number* lambda) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index m,
+                          bool init_lambda, Number* lambda) override {
     if (init_x) std::copy_n(x0_.data(), n, x);
     // Only asked for with warm_start_init_point yes; a vector of the wrong size counts as zeros.
     auto fill = [](const std::vector<double>& source, Index size, Number* target) {
-      if (static_cast<Index>(source.size()) == size) std::copy_n(source.data(), size, target);
-      else std::fill_n(target, size, 0.0);
+      if (static_cast<Index>(source.size()) == size)
+        std::copy_n(source.data(), size, target);
+      else
+        std::fill_n(target, size, 0.0);
     };
     if (init_z) {
       fill(options_.warm_lower_bound_multipliers, n, z_L);
@@ -121,8 +128,8 @@ class TnlpAdapter : public Ipopt::TNLP {
     }
   }
 
-  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda, bool,
-              Index, Index* iRow, Index* jCol, Number* values) override {
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda, bool, Index,
+              Index* iRow, Index* jCol, Number* values) override {
     if (values == nullptr) {  // structure: dense lower triangle, row-major
       Index k = 0;
       for (Index i = 0; i < n; ++i) {
@@ -143,9 +150,8 @@ class TnlpAdapter : public Ipopt::TNLP {
     }
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
-                         const Number* z_U, Index m, const Number* g, const Number* lambda,
-                         Number obj_value, const Ipopt::IpoptData*,
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L, const Number* z_U, Index m,
+                         const Number* g, const Number* lambda, Number obj_value, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     final_.received = true;
     final_.x.assign(x, x + n);
@@ -199,25 +205,44 @@ NlpOutcome classify(Ipopt::ApplicationReturnStatus status) {
 
 const char* status_text(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "unknown Ipopt status";
 }
@@ -268,8 +293,10 @@ class IpoptSolver final : public NlpSolver {
         result.lower_bound_multipliers.assign(n, 0.0);
         result.upper_bound_multipliers.assign(n, 0.0);
         try {
-          if (!problem.objective(result.x, result.objective)) result.objective = std::numeric_limits<double>::quiet_NaN();
-          if (m > 0 && !problem.constraints(result.x, result.constraints)) result.constraints.assign(m, std::numeric_limits<double>::quiet_NaN());
+          if (!problem.objective(result.x, result.objective))
+            result.objective = std::numeric_limits<double>::quiet_NaN();
+          if (m > 0 && !problem.constraints(result.x, result.constraints))
+            result.constraints.assign(m, std::numeric_limits<double>::quiet_NaN());
         } catch (...) {
           result.objective = std::numeric_limits<double>::quiet_NaN();
         }
@@ -311,8 +338,7 @@ class IpoptSolver final : public NlpSolver {
     o->SetNumericValue("acceptable_constr_viol_tol", 0.5 * options.feasibility_tolerance);
     // Ipopt relaxes every bound by bound_relax_factor * max(1, |bound|); keep that well inside
     // our absolute feasibility tolerance so converged points pass the re-check.
-    o->SetNumericValue("bound_relax_factor",
-                       std::min(1e-8, 0.1 * options.feasibility_tolerance / largest_bound));
+    o->SetNumericValue("bound_relax_factor", std::min(1e-8, 0.1 * options.feasibility_tolerance / largest_bound));
     o->SetStringValue("honor_original_bounds", "yes");
     const bool exact = options.use_exact_hessian && problem_has_hessian;
     o->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
@@ -358,12 +384,12 @@ class IpoptSolver final : public NlpSolver {
 
   // Our own verdict on feasibility, whatever Ipopt reported.
   static void recheck(const NlpProblem& problem, const NlpOptions& options, NlpResult& result) {
-    result.max_violation = result.x.empty() ? std::numeric_limits<double>::infinity()
-                                            : max_violation(problem, result.x);
+    result.max_violation =
+        result.x.empty() ? std::numeric_limits<double>::infinity() : max_violation(problem, result.x);
     if (result.outcome == NlpOutcome::kOptimal && !(result.max_violation <= options.feasibility_tolerance)) {
       result.outcome = NlpOutcome::kFailed;
-      result.message += "; re-check: max violation " + detail::format_number(result.max_violation) +
-                        " exceeds feasibility tolerance";
+      result.message +=
+          "; re-check: max violation " + detail::format_number(result.max_violation) + " exceeds feasibility tolerance";
     }
   }
 

@@ -32,9 +32,16 @@ struct ConstraintRow {
 class Evaluator {
  public:
   Evaluator(const NlpProblem& problem, nlopt::opt& optimizer, double feasibility_tolerance)
-      : problem_(problem), optimizer_(optimizer), tolerance_(feasibility_tolerance),
-        n_(problem.num_variables()), m_(problem.num_constraints()),
-        x_lower_(n_), x_upper_(n_), g_lower_(m_), g_upper_(m_), g_(m_),
+      : problem_(problem),
+        optimizer_(optimizer),
+        tolerance_(feasibility_tolerance),
+        n_(problem.num_variables()),
+        m_(problem.num_constraints()),
+        x_lower_(n_),
+        x_upper_(n_),
+        g_lower_(m_),
+        g_upper_(m_),
+        g_(m_),
         jacobian_(static_cast<std::size_t>(m_) * n_) {
     problem_.bounds(x_lower_, x_upper_, g_lower_, g_upper_);
   }
@@ -179,11 +186,16 @@ struct AlgorithmInfo {
 };
 
 bool lookup_algorithm(const std::string& name, AlgorithmInfo& info) {
-  if (name == "slsqp") info = {nlopt::LD_SLSQP, true};
-  else if (name == "mma") info = {nlopt::LD_MMA, false};
-  else if (name == "ccsaq") info = {nlopt::LD_CCSAQ, false};
-  else if (name == "cobyla") info = {nlopt::LN_COBYLA, true};
-  else return false;
+  if (name == "slsqp")
+    info = {nlopt::LD_SLSQP, true};
+  else if (name == "mma")
+    info = {nlopt::LD_MMA, false};
+  else if (name == "ccsaq")
+    info = {nlopt::LD_CCSAQ, false};
+  else if (name == "cobyla")
+    info = {nlopt::LN_COBYLA, true};
+  else
+    return false;
   return true;
 }
 
@@ -281,9 +293,9 @@ class NloptSolver final : public NlpSolver {
     }
   }
 
-  static void finish(const NlpProblem& problem, const NlpOptions& options, nlopt::result code,
-                     bool evaluation_failed, bool saw_feasible, const std::vector<double>& best_x,
-                     double best_f, const std::string& thrown, NlpResult& result) {
+  static void finish(const NlpProblem& problem, const NlpOptions& options, nlopt::result code, bool evaluation_failed,
+                     bool saw_feasible, const std::vector<double>& best_x, double best_f, const std::string& thrown,
+                     NlpResult& result) {
     const double tol = options.feasibility_tolerance;
     result.message = nlopt_result_to_string(static_cast<nlopt_result>(code));
     if (!thrown.empty()) result.message += ": " + thrown;

@@ -13,10 +13,14 @@ namespace heliodrone::nlp {
 
 const char* to_string(NlpOutcome outcome) {
   switch (outcome) {
-    case NlpOutcome::kOptimal: return "optimal";
-    case NlpOutcome::kInfeasible: return "infeasible";
-    case NlpOutcome::kLimit: return "limit";
-    case NlpOutcome::kFailed: return "failed";
+    case NlpOutcome::kOptimal:
+      return "optimal";
+    case NlpOutcome::kInfeasible:
+      return "infeasible";
+    case NlpOutcome::kLimit:
+      return "limit";
+    case NlpOutcome::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -41,8 +45,7 @@ std::string format_number(double value) {
 
 bool is_finite_bound(double bound) { return std::isfinite(bound) && std::abs(bound) < 0.5 * kInfinity; }
 
-void clip_into_bounds(std::span<double> x, std::span<const double> x_lower,
-                      std::span<const double> x_upper) {
+void clip_into_bounds(std::span<double> x, std::span<const double> x_lower, std::span<const double> x_upper) {
   for (std::size_t j = 0; j < x.size(); ++j) {
     const bool has_lower = is_finite_bound(x_lower[j]);
     const bool has_upper = is_finite_bound(x_upper[j]);
@@ -55,8 +58,7 @@ void clip_into_bounds(std::span<double> x, std::span<const double> x_lower,
 std::string start_point_error(const NlpProblem& problem, std::span<const double> x0) {
   const int n = problem.num_variables();
   if (n > 0 && static_cast<int>(x0.size()) == n) return {};
-  return "start point has " + std::to_string(x0.size()) + " entries, problem has " + std::to_string(n) +
-         " variables";
+  return "start point has " + std::to_string(x0.size()) + " entries, problem has " + std::to_string(n) + " variables";
 }
 
 }  // namespace detail

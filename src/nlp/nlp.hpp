@@ -19,8 +19,8 @@ class NlpProblem {
   virtual int num_variables() const = 0;
   virtual int num_constraints() const = 0;
   // (out) bounds; use +-kInfinity for none.
-  virtual void bounds(std::span<double> x_lower, std::span<double> x_upper,
-                      std::span<double> g_lower, std::span<double> g_upper) const = 0;
+  virtual void bounds(std::span<double> x_lower, std::span<double> x_upper, std::span<double> g_lower,
+                      std::span<double> g_upper) const = 0;
   // (in) x, (out) f.
   virtual bool objective(std::span<const double> x, double& f) const = 0;
   // (in) x, (out) gradient of f, size n.
@@ -83,7 +83,7 @@ struct NlpResult {
   std::vector<double> upper_bound_multipliers;  // z_U >= 0
   double max_violation = 0;                     // worst of g and x bound violations at x
   int iterations = 0;
-  std::string message;                          // backend's own status text
+  std::string message;  // backend's own status text
 };
 
 class NlpSolver {
@@ -91,8 +91,7 @@ class NlpSolver {
   virtual ~NlpSolver() = default;
   // Solves from x0 (size n, clipped into the bounds). Never throws for solver trouble: the
   // outcome says what happened.
-  virtual NlpResult solve(const NlpProblem& problem, std::span<const double> x0,
-                          const NlpOptions& options) = 0;
+  virtual NlpResult solve(const NlpProblem& problem, std::span<const double> x0, const NlpOptions& options) = 0;
   virtual std::string name() const = 0;
   // False for Ipopt (Debian's MUMPS build): never run two of its solves at once in a process.
   virtual bool thread_safe() const = 0;
@@ -148,8 +147,8 @@ double max_violation(const NlpProblem& problem, std::span<const double> x);
 struct Multipliers {
   bool ok = false;
   std::vector<double> constraints, lower_bounds, upper_bounds;
-  int active = 0;                     // rows and bounds taken as active
-  double stationarity_residual = 0;   // |grad f + J^T lambda - z_L + z_U|_inf at the solution
+  int active = 0;                    // rows and bounds taken as active
+  double stationarity_residual = 0;  // |grad f + J^T lambda - z_L + z_U|_inf at the solution
 };
 Multipliers least_squares_multipliers(const NlpProblem& problem, std::span<const double> x, double active_tolerance);
 

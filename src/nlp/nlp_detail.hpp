@@ -14,8 +14,7 @@ bool is_finite_bound(double bound);
 
 // x clipped into [x_lower, x_upper] (infinite bounds ignored); non-finite entries of x become the
 // nearest finite bound, or 0.
-void clip_into_bounds(std::span<double> x, std::span<const double> x_lower,
-                      std::span<const double> x_upper);
+void clip_into_bounds(std::span<double> x, std::span<const double> x_lower, std::span<const double> x_upper);
 
 // Empty when x0 can start a solve of problem (at least one variable, one entry each), else why not.
 std::string start_point_error(const NlpProblem& problem, std::span<const double> x0);

@@ -14,11 +14,16 @@ namespace heliodrone::pareto {
 
 double coupled_value(ParetoObjective o, const PointEvaluation& p) {
   switch (o) {
-    case ParetoObjective::kFleetCost: return p.fleet_cost_usd;
-    case ParetoObjective::kFieldTime: return p.field_time_s / 3600.0;
-    case ParetoObjective::kDrones: return p.drones;
-    case ParetoObjective::kDevices: return static_cast<double>(p.drones) * p.devices;
-    default: break;
+    case ParetoObjective::kFleetCost:
+      return p.fleet_cost_usd;
+    case ParetoObjective::kFieldTime:
+      return p.field_time_s / 3600.0;
+    case ParetoObjective::kDrones:
+      return p.drones;
+    case ParetoObjective::kDevices:
+      return static_cast<double>(p.drones) * p.devices;
+    default:
+      break;
   }
   throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
                     fmt::format("{} is a design objective, not one of the coupled model's", to_string(o)));
@@ -32,7 +37,8 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
   CoupledFront out;
   out.objectives = objectives;
   const std::size_t m = objectives.size();
-  if (m < 2 || m > 3) throw_input_error(SourcePos{"(options)", 0, 0, "objectives"}, "a front needs two or three objectives");
+  if (m < 2 || m > 3)
+    throw_input_error(SourcePos{"(options)", 0, 0, "objectives"}, "a front needs two or three objectives");
   for (auto o : objectives) (void)coupled_value(o, PointEvaluation{});
   if (reference && reference->size() != m) {
     throw_input_error(SourcePos{"(options)", 0, 0, "reference"}, "the reference point needs one value per objective");
@@ -170,10 +176,11 @@ CoupledFront coupled_front(const Field& field, const PathParams& path, const Cou
   } else {
     out.notes.push_back("segments and switch points are given for two-objective fronts");
   }
-  out.notes.push_back(fmt::format("every point of the joint search's grid was evaluated with 1 to {} drones ({} points, "
-                                  "{} feasible); the front is exact over that grid (water between its steps is not "
-                                  "searched)",
-                                  spec_in.max_drones, joint.evaluated, feasible));
+  out.notes.push_back(
+      fmt::format("every point of the joint search's grid was evaluated with 1 to {} drones ({} points, "
+                  "{} feasible); the front is exact over that grid (water between its steps is not "
+                  "searched)",
+                  spec_in.max_drones, joint.evaluated, feasible));
   out.status = FrontStatus::kFront;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

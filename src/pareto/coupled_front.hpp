@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "design_front.hpp"
-#include "objectives.hpp"
 #include "../design/coupled_loop.hpp"
 #include "../design/joint.hpp"
+#include "design_front.hpp"
+#include "objectives.hpp"
 
 namespace heliodrone::pareto {
 
@@ -33,8 +33,8 @@ struct CoupledFront {
   std::vector<SwitchPoint> switches;
   Hypervolume hypervolume;
   int knee = -1;
-  int combinations = 0;                   // distinct drones on the front
-  long evaluated = 0, feasible = 0;       // grid points the joint search evaluated
+  int combinations = 0;              // distinct drones on the front
+  long evaluated = 0, feasible = 0;  // grid points the joint search evaluated
   long path_runs = 0, drone_solves = 0;
   double seconds = 0;
   std::vector<std::string> notes;

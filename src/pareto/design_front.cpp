@@ -20,18 +20,21 @@ namespace heliodrone::pareto {
 
 const char* to_string(FrontStatus s) {
   switch (s) {
-    case FrontStatus::kFront: return "front";
-    case FrontStatus::kInfeasible: return "infeasible";
-    case FrontStatus::kFailed: return "failed";
+    case FrontStatus::kFront:
+      return "front";
+    case FrontStatus::kInfeasible:
+      return "infeasible";
+    case FrontStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
 
 std::string FrontOptions::validate() const {
-  for (auto why : {check_option("pareto.points", max_points), check_option("pareto.hv_tolerance", hv_tolerance),
-                   check_option("pareto.switch_tolerance", switch_tolerance),
-                   check_option("pareto.time_limit_s", time_limit_s), check_option("pareto.nlp", nlp),
-                   check_option("pareto.active_tolerance", active_tolerance)}) {
+  for (auto why :
+       {check_option("pareto.points", max_points), check_option("pareto.hv_tolerance", hv_tolerance),
+        check_option("pareto.switch_tolerance", switch_tolerance), check_option("pareto.time_limit_s", time_limit_s),
+        check_option("pareto.nlp", nlp), check_option("pareto.active_tolerance", active_tolerance)}) {
     if (!why.empty()) return why;
   }
   for (const auto& r : ranges) {
@@ -165,10 +168,10 @@ class Engine {
       const std::optional<double> hard = d.maximised ? r.lo : r.hi;
       const std::optional<double> soft = d.maximised ? r.hi : r.lo;
       if (hard && !tighten(base_.limits, d.constraint, *hard)) {
-        throw_input_error(SourcePos{"(options)", 0, 0, "range"},
-                          fmt::format("range of {}: {} is outside what its constraint {} allows ({})", d.name, *hard,
-                                      constraint_def(d.constraint).key,
-                                      constraint_def(d.constraint).limit_range.to_string()));
+        throw_input_error(
+            SourcePos{"(options)", 0, 0, "range"},
+            fmt::format("range of {}: {} is outside what its constraint {} allows ({})", d.name, *hard,
+                        constraint_def(d.constraint).key, constraint_def(d.constraint).limit_range.to_string()));
       }
       if (soft) good_end_[j] = to_min_form(r.objective, *soft);
     }
@@ -221,15 +224,17 @@ class Engine {
       const auto& was = formulation_.limits.setting(c);
       if (!now.enabled || (was.enabled && was.limit == now.limit)) continue;
       // The reader sets min_flight_time_min from required_flight_time_min last: use that key.
-      const std::string key = c == Constraint::kMinFlightTime ? "design.required_flight_time_min"
-                                                              : std::string("design.constraints.") + constraint_def(c).key;
+      const std::string key = c == Constraint::kMinFlightTime
+                                  ? "design.required_flight_time_min"
+                                  : std::string("design.constraints.") + constraint_def(c).key;
       out.emplace_back(key, fmt::format("{:.17g}", now.limit));
     }
     if (objective_def(prm.objective).needs_flight_time && !prm.limits.on(Constraint::kMinFlightTime)) {
       // The formulation reader wants a required flight time for this objective; one just below the
       // point's own keeps it optimal (it was optimal without one) and binds nothing it needs.
       const double ft = pt.record.check.flight_time_min;
-      out.emplace_back("design.required_flight_time_min", fmt::format("{:.6f}", std::floor(ft * 1e6 * (1 - 1e-9)) / 1e6));
+      out.emplace_back("design.required_flight_time_min",
+                       fmt::format("{:.6f}", std::floor(ft * 1e6 * (1 - 1e-9)) / 1e6));
     }
     return out;
   }
@@ -447,24 +452,24 @@ class Engine {
   const FrontOptions& opt_;
   DesignParameters formulation_, base_;
   Clock::time_point start_;
-  std::vector<int> to_user_;            // internal index -> user index
-  std::vector<ParetoObjective> obj_;    // internal order (0: optimised)
+  std::vector<int> to_user_;          // internal index -> user index
+  std::vector<ParetoObjective> obj_;  // internal order (0: optimised)
   std::size_t m_ = 0;
-  Vec good_end_;                        // min-form
-  Vec scale_, lo_;                      // ranges of the extremes (min-form)
+  Vec good_end_;    // min-form
+  Vec scale_, lo_;  // ranges of the extremes (min-form)
   bool continuous_ = true;
-  bool finite_ = false;                 // a finite front: searched to the end whatever the tolerance
-  bool curves_ = true;                  // 2-D stretches are curves (switches bisected on leaf solves)
-  long limited_gaps_ = 0;               // 2-D gaps whose solve hit a limit
-  bool switches_out_of_time_ = false;   // switches_2d stopped by the time limit
+  bool finite_ = false;                // a finite front: searched to the end whatever the tolerance
+  bool curves_ = true;                 // 2-D stretches are curves (switches bisected on leaf solves)
+  long limited_gaps_ = 0;              // 2-D gaps whose solve hit a limit
+  bool switches_out_of_time_ = false;  // switches_2d stopped by the time limit
   std::vector<Pt> pool_;
   std::vector<std::string> infeasible_;
   std::string limit_message_;
   FrontStats stats_;
-  int a_ = -1;                          // the optimised objective's best (lexicographic)
-  std::vector<int> best_of_;            // per internal objective j >= 1: the front point best in j
-  Vec best_value_;                      // per internal objective: its best value over every design (min-form)
-  long unresolved_regions_ = 0;         // 3-D regions whose solve hit a limit
+  int a_ = -1;                   // the optimised objective's best (lexicographic)
+  std::vector<int> best_of_;     // per internal objective j >= 1: the front point best in j
+  Vec best_value_;               // per internal objective: its best value over every design (min-form)
+  long unresolved_regions_ = 0;  // 3-D regions whose solve hit a limit
   // Leaf solves under the data, motor and lipo models (bnb/leaf_solve.hpp).
   std::unique_ptr<nlp::NlpSolver> leaf_nlp_;
   bnb::LeafSolveOptions leaf_options_;
@@ -478,8 +483,9 @@ void Engine::extremes(DesignFront& out) {
   auto r = front_solve(none, {}, std::nullopt);
   if (r.outcome != Outcome::kFound) {
     out.status = r.outcome == Outcome::kInfeasible ? FrontStatus::kInfeasible : FrontStatus::kFailed;
-    out.message = r.outcome == Outcome::kInfeasible ? "no design meets the formulation's constraints"
-                                                    : "the branch-and-bound stopped without a design: " + limit_message_;
+    out.message = r.outcome == Outcome::kInfeasible
+                      ? "no design meets the formulation's constraints"
+                      : "the branch-and-bound stopped without a design: " + limit_message_;
     out.infeasible_constraints = infeasible_;
     return;
   }
@@ -525,7 +531,8 @@ void Engine::sweep_2d(DesignFront&) {
     // another's optimum can be dominated by it, and a gap next to it would never close.
     std::vector<int> front;
     for (int i : sorted) {
-      if (front.empty() || pool_[static_cast<std::size_t>(i)].y[0] < pool_[static_cast<std::size_t>(front.back())].y[0]) {
+      if (front.empty() ||
+          pool_[static_cast<std::size_t>(i)].y[0] < pool_[static_cast<std::size_t>(front.back())].y[0]) {
         front.push_back(i);
       }
     }
@@ -1071,7 +1078,8 @@ void Engine::finish(DesignFront& out) {
     std::vector<double> v;
     for (const auto& p : out.points) v.push_back(p.values[u]);
     std::sort(v.begin(), v.end());
-    for (std::size_t k = 0; k + 1 < v.size(); ++k) out.listing.largest_gap[u] = std::max(out.listing.largest_gap[u], v[k + 1] - v[k]);
+    for (std::size_t k = 0; k + 1 < v.size(); ++k)
+      out.listing.largest_gap[u] = std::max(out.listing.largest_gap[u], v[k + 1] - v[k]);
   }
 
   // Segments (2-D): runs of one combination along the epsilon objective.
@@ -1093,7 +1101,8 @@ void Engine::finish(DesignFront& out) {
       const std::string from = pb_.describe(pa.point.leaf), to = pb_.describe(pz.point.leaf);
       for (const auto& [key, sw] : found_switches_) {
         const double v = to_min_form(obj_[1], sw.value);
-        if (sw.from == from && sw.to == to && v >= pa.y[1] - sw.tolerance - tol(1) && v <= pz.y[1] + sw.tolerance + tol(1)) {
+        if (sw.from == from && sw.to == to && v >= pa.y[1] - sw.tolerance - tol(1) &&
+            v <= pz.y[1] + sw.tolerance + tol(1)) {
           return &sw;
         }
       }
@@ -1137,7 +1146,8 @@ void Engine::finish(DesignFront& out) {
           if (at(e_from + (e_to - e_from) * k / kSamples, y, cap)) s.curve.push_back(user_values(y));
         }
       } else {
-        for (std::size_t k = start; k <= end; ++k) s.curve.push_back(user_values(pool_[static_cast<std::size_t>(order[k])].y));
+        for (std::size_t k = start; k <= end; ++k)
+          s.curve.push_back(user_values(pool_[static_cast<std::size_t>(order[k])].y));
       }
       s.from = user_values(y_from);
       s.to = user_values(y_to);
@@ -1187,24 +1197,30 @@ void Engine::finish(DesignFront& out) {
     if (r != opt_.ranges.end()) {
       const std::optional<double> soft = d.maximised ? r->hi : r->lo;
       if (soft && (d.maximised ? *soft > e.value : *soft < e.value)) {
-        e.reason += fmt::format(": the requested {} {} {} is out of reach", d.name, d.maximised ? "up to" : "down to", *soft);
+        e.reason +=
+            fmt::format(": the requested {} {} {} is out of reach", d.name, d.maximised ? "up to" : "down to", *soft);
       }
     }
     out.ends.push_back(e);
   }
-  if (m_ == 3) out.notes.push_back("segments and switch points are given for two-objective fronts; a three-objective "
-                                   "front is a set of points");
+  if (m_ == 3)
+    out.notes.push_back(
+        "segments and switch points are given for two-objective fronts; a three-objective "
+        "front is a set of points");
   if (finite_) {
-    out.notes.push_back(fmt::format("capacities in {:g} mAh steps: the front is a finite set of points", formulation_.capacity_step_mAh));
+    out.notes.push_back(fmt::format("capacities in {:g} mAh steps: the front is a finite set of points",
+                                    formulation_.capacity_step_mAh));
   } else if (!continuous_) {
     out.notes.push_back(fmt::format(
-        "capacities in {:g} mAh steps, payload continuous at each: the front's stretches are curves (at one capacity the "
+        "capacities in {:g} mAh steps, payload continuous at each: the front's stretches are curves (at one capacity "
+        "the "
         "payload grows with the mass limit until another constraint binds), with jumps where the capacity steps",
         formulation_.capacity_step_mAh));
   }
   if (formulation_.objective == DesignObjective::kMaxScreeningScore) {
-    out.notes.push_back("the formulation's max-screening-score objective is replaced by each point's own; its "
-                        "screening capacities make the reproduce overrides refused by the reader");
+    out.notes.push_back(
+        "the formulation's max-screening-score objective is replaced by each point's own; its "
+        "screening capacities make the reproduce overrides refused by the reader");
   }
   if (!pb_.closed_form()) {
     const auto& fm = pb_.flight_model();
@@ -1213,17 +1229,19 @@ void Engine::finish(DesignFront& out) {
         "is certified to a relative gap of {:g}, so two curves closer than that cannot be told apart",
         propulsion_model_name(fm.propulsion), to_string(fm.battery), leaf_options_.relative_tolerance));
     if (uncertified_curve_solves_ > 0) {
-      out.notes.push_back(fmt::format("{} leaf solves of the curves stopped short of their certificate",
-                                      uncertified_curve_solves_));
+      out.notes.push_back(
+          fmt::format("{} leaf solves of the curves stopped short of their certificate", uncertified_curve_solves_));
     }
   }
   if (unresolved_regions_ > 0) {
-    out.notes.push_back(fmt::format("{} search regions were left unresolved: their solves hit a limit", unresolved_regions_));
+    out.notes.push_back(
+        fmt::format("{} search regions were left unresolved: their solves hit a limit", unresolved_regions_));
   }
   out.finite = finite_;
   if (stats_.stopped_by == "points" && !finite_) {
-    out.notes.push_back(fmt::format("stopped at {} points with a gap of {:.2g} of the hypervolume still open (raise --points)",
-                                    opt_.max_points, stats_.largest_gap_share));
+    out.notes.push_back(
+        fmt::format("stopped at {} points with a gap of {:.2g} of the hypervolume still open (raise --points)",
+                    opt_.max_points, stats_.largest_gap_share));
   }
   if (out.listing.listed < out.listing.found) {
     std::string gaps;
@@ -1231,9 +1249,10 @@ void Engine::finish(DesignFront& out) {
       const auto& d = pareto_objective_def(user_[u]);
       gaps += fmt::format("{}{} {:.6g} {}", u ? ", " : "", d.name, out.listing.largest_gap[u], d.unit);
     }
-    out.notes.push_back(fmt::format("{} of the {} points of the front are listed (--points {}); the largest gaps between "
-                                    "listed neighbours: {}",
-                                    out.listing.listed, out.listing.found, opt_.max_points, gaps));
+    out.notes.push_back(
+        fmt::format("{} of the {} points of the front are listed (--points {}); the largest gaps between "
+                    "listed neighbours: {}",
+                    out.listing.listed, out.listing.found, opt_.max_points, gaps));
   }
   // Partial: the search ended before its own end, so points may be missing.
   auto& part = out.partial;
@@ -1241,16 +1260,17 @@ void Engine::finish(DesignFront& out) {
       limited_gaps_ > 0 || unresolved_regions_ > 0 || switches_out_of_time_) {
     part.partial = true;
     part.stopped_by = stats_.stopped_by == "time" || switches_out_of_time_ ? "time limit"
-                      : stats_.stopped_by == "progress"                     ? "caller"
-                      : stats_.stopped_by == "points"                       ? "point cap"
-                                                                            : "solver limit";
+                      : stats_.stopped_by == "progress"                    ? "caller"
+                      : stats_.stopped_by == "points"                      ? "point cap"
+                                                                           : "solver limit";
     std::vector<std::string> what;
     if (stats_.stopped_by == "time" || stats_.stopped_by == "progress" || stats_.stopped_by == "points") {
       what.push_back(finite_ ? "the gaps between points not yet closed (points may exist there)"
                              : fmt::format("open gaps holding {:.2g} of the hypervolume", stats_.largest_gap_share));
     }
     if (limited_gaps_ > 0) what.push_back(fmt::format("{} gaps whose solves hit a limit", limited_gaps_));
-    if (unresolved_regions_ > 0) what.push_back(fmt::format("{} search regions whose solves hit a limit", unresolved_regions_));
+    if (unresolved_regions_ > 0)
+      what.push_back(fmt::format("{} search regions whose solves hit a limit", unresolved_regions_));
     if (switches_out_of_time_) what.push_back("switch points not all located");
     for (const auto& w : what) part.missing += (part.missing.empty() ? "" : "; ") + w;
     stats_.complete = false;
@@ -1326,8 +1346,9 @@ Expected<DesignFront> design_front(bnb::Problem& problem, const std::vector<Pare
     }
     for (auto o : objectives) {
       if (pareto_objective_def(o).coupled) {
-        throw_input_error(SourcePos{"(options)", 0, 0, "objectives"},
-                          fmt::format("{} is an objective of the coupled job (a formulation with [field])", to_string(o)));
+        throw_input_error(
+            SourcePos{"(options)", 0, 0, "objectives"},
+            fmt::format("{} is an objective of the coupled job (a formulation with [field])", to_string(o)));
       }
     }
     if (options.reference && options.reference->size() != objectives.size()) {

@@ -198,7 +198,8 @@ int knee_index(const std::vector<Vec>& points) {
   for (std::size_t i = 0; i < m; ++i) {
     std::size_t best = 0;
     for (std::size_t k = 1; k < s.size(); ++k) {
-      const double sk = std::accumulate(s[k].begin(), s[k].end(), 0.0), sb = std::accumulate(s[best].begin(), s[best].end(), 0.0);
+      const double sk = std::accumulate(s[k].begin(), s[k].end(), 0.0),
+                   sb = std::accumulate(s[best].begin(), s[best].end(), 0.0);
       if (s[k][i] < s[best][i] || (s[k][i] == s[best][i] && sk < sb)) best = k;
     }
     ext.push_back(s[best]);

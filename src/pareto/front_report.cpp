@@ -21,8 +21,8 @@ std::string quoted(const std::string& s) {
 }
 
 // Colour-blind-safe cycle (Okabe-Ito, then Tol's muted), one per combination.
-const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#882255",
-                          "#117733", "#332288", "#999933", "#AA4499", "#44AA99"};
+const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9",
+                          "#882255", "#117733", "#332288", "#999933", "#AA4499", "#44AA99"};
 constexpr std::size_t kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 constexpr std::size_t kLegendMax = 12;
 
@@ -32,7 +32,8 @@ ojson objectives_json(const std::vector<ParetoObjective>& objectives) {
   ojson a = ojson::array();
   for (auto o : objectives) {
     const auto& d = pareto_objective_def(o);
-    a.push_back({{"name", d.name}, {"sense", d.maximised ? "maximise" : "minimise"}, {"unit", d.unit}, {"meaning", d.meaning}});
+    a.push_back(
+        {{"name", d.name}, {"sense", d.maximised ? "maximise" : "minimise"}, {"unit", d.unit}, {"meaning", d.meaning}});
   }
   return a;
 }
@@ -80,14 +81,16 @@ ojson hypervolume_json(const std::vector<ParetoObjective>& objectives, const Hyp
     if (u.empty() && (o == ParetoObjective::kDrones || o == ParetoObjective::kDevices)) u = to_string(o);
     if (!u.empty()) unit += (unit.empty() ? "" : " x ") + u;
   }
-  return {{"value", hv.value}, {"reference", values_json(objectives, hv.reference)}, {"unit", unit},
-          {"by", hv.by}, {"ours", hv.ours}, {"points", hv.points}, {"upper", hv.upper},
-          {"counts_curves", hv.counts_curves}};
+  return {{"value", hv.value}, {"reference", values_json(objectives, hv.reference)},
+          {"unit", unit},      {"by", hv.by},
+          {"ours", hv.ours},   {"points", hv.points},
+          {"upper", hv.upper}, {"counts_curves", hv.counts_curves}};
 }
 
 ojson ends_json(const std::vector<FrontEnd>& ends) {
   ojson a = ojson::array();
-  for (const auto& e : ends) a.push_back({{"objective", to_string(e.objective)}, {"value", num(e.value)}, {"reason", e.reason}});
+  for (const auto& e : ends)
+    a.push_back({{"objective", to_string(e.objective)}, {"value", num(e.value)}, {"reason", e.reason}});
   return a;
 }
 
@@ -152,8 +155,9 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
     data += "# points: x y colour\n";
     for (const auto& v : p.points) data += fmt::format("{:.9g} {:.9g} {:.9g}\n", v[0], v[1], v[2]);
     data += "\n\n";
-    add(fmt::format("{} index {} using 1:2:3 with points pt 7 ps 1.0 palette title {}", dat, index++,
-                    quoted(fmt::format("front points ({}), colour: {}", p.points.size(), axis_label(p.objectives[2])))));
+    add(fmt::format(
+        "{} index {} using 1:2:3 with points pt 7 ps 1.0 palette title {}", dat, index++,
+        quoted(fmt::format("front points ({}), colour: {}", p.points.size(), axis_label(p.objectives[2])))));
   }
   if (p.knee >= 0 && p.knee < static_cast<int>(p.points.size())) {
     const auto& v = p.points[static_cast<std::size_t>(p.knee)];
@@ -181,8 +185,11 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
   // font metrics and covered half the label as SVG viewers render it.
   gp += "set xlabel \"" + esc(axis_label(p.objectives[0])) + "\\n\" noenhanced\n";
   gp += fmt::format("set ylabel {} noenhanced\n", quoted(axis_label(p.objectives[1])));
-  if (three) gp += fmt::format("set cblabel {} noenhanced\nset palette rgbformulae 30,31,32\n", quoted(axis_label(p.objectives[2])));
-  gp += "set grid lc rgb '#dddddd'\nset key outside below left box opaque spacing 1.1 maxcols 1 noenhanced font ',10'\n";
+  if (three)
+    gp += fmt::format("set cblabel {} noenhanced\nset palette rgbformulae 30,31,32\n",
+                      quoted(axis_label(p.objectives[2])));
+  gp +=
+      "set grid lc rgb '#dddddd'\nset key outside below left box opaque spacing 1.1 maxcols 1 noenhanced font ',10'\n";
   gp += "set border 3\nset tics nomirror\n";
   if (colour_of.size() > kLegendMax) {
     gp += fmt::format("set label 1 {} at graph 1.0, graph -0.08 right font ',10' noenhanced\n",

@@ -58,7 +58,8 @@ ObjectiveList parse_objectives(std::string_view list) {
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
-    std::string_view name = list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    std::string_view name =
+        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     while (!name.empty() && name.front() == ' ') name.remove_prefix(1);
     while (!name.empty() && name.back() == ' ') name.remove_suffix(1);
     auto o = pareto_objective_by_name(name);
@@ -87,8 +88,9 @@ ObjectiveList parse_objectives(std::string_view list) {
   const bool coupled = pareto_objective_def(out.objectives.front()).coupled;
   for (auto x : out.objectives) {
     if (pareto_objective_def(x).coupled != coupled) {
-      out.error = "design objectives (mass, empty-mass, cost, flight-time, payload, thrust-margin) and coupled ones "
-                  "(fleet-cost, field-time, drones, devices) cannot share a front";
+      out.error =
+          "design objectives (mass, empty-mass, cost, flight-time, payload, thrust-margin) and coupled ones "
+          "(fleet-cost, field-time, drones, devices) cannot share a front";
       out.objectives.clear();
       return out;
     }

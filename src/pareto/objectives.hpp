@@ -35,10 +35,10 @@ struct ParetoObjectiveDef {
   const char* name;
   bool maximised;
   const char* unit;
-  bool coupled;                  // measured on the coupled model (a formulation with [field])
-  DesignObjective design;        // design objectives: what the branch-and-bound optimises
-  Constraint constraint;         // ... and the constraint an epsilon sets
-  double factor;                 // design objective units (model/objectives.hpp) -> this unit
+  bool coupled;            // measured on the coupled model (a formulation with [field])
+  DesignObjective design;  // design objectives: what the branch-and-bound optimises
+  Constraint constraint;   // ... and the constraint an epsilon sets
+  double factor;           // design objective units (model/objectives.hpp) -> this unit
   const char* meaning;
 };
 
@@ -50,7 +50,9 @@ std::string pareto_objective_names();
 inline const char* to_string(ParetoObjective o) { return pareto_objective_def(o).name; }
 
 // Minimisation form: the value for minimised objectives, minus it for maximised ones.
-inline double to_min_form(ParetoObjective o, double value) { return pareto_objective_def(o).maximised ? -value : value; }
+inline double to_min_form(ParetoObjective o, double value) {
+  return pareto_objective_def(o).maximised ? -value : value;
+}
 inline double from_min_form(ParetoObjective o, double y) { return pareto_objective_def(o).maximised ? -y : y; }
 
 // "mass,flight-time" -> the objectives; "" and a reason when a name is unknown (the reason lists

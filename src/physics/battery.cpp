@@ -18,8 +18,7 @@ BatteryFamily thesis_12s_family() {
   return f;
 }
 
-Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
-                                           const std::vector<PackPoint>& packs,
+Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells, const std::vector<PackPoint>& packs,
                                            const std::string& source) {
   const double n = static_cast<double>(packs.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -44,10 +43,10 @@ Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
   }
   const double denom = n * sxx - sx * sx;
   if (packs.size() < 2 || !(denom > 1e-9 * std::max(1.0, sxx))) {
-    return Error{ErrorCode::kInvalidInput,
-                 fmt::format("battery family {} needs at least two packs of different capacity, has {}",
-                             name, packs.size()),
-                 {}};
+    return Error{
+        ErrorCode::kInvalidInput,
+        fmt::format("battery family {} needs at least two packs of different capacity, has {}", name, packs.size()),
+        {}};
   }
   BatteryFamily f;
   f.name = name;
@@ -55,10 +54,10 @@ Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
   f.slope_g_per_mAh = (n * sxy - sx * sy) / denom;
   f.intercept_g = (sy - f.slope_g_per_mAh * sx) / n;
   if (!(f.slope_g_per_mAh > 0)) {
-    return Error{ErrorCode::kInvalidInput,
-                 fmt::format("battery family {}: fitted mass does not grow with capacity (slope {})",
-                             name, f.slope_g_per_mAh),
-                 {}};
+    return Error{
+        ErrorCode::kInvalidInput,
+        fmt::format("battery family {}: fitted mass does not grow with capacity (slope {})", name, f.slope_g_per_mAh),
+        {}};
   }
   f.max_discharge_c = c_min;
   if (burst_min > 0) f.burst_discharge_c = std::max(burst_min, c_min);

@@ -14,12 +14,12 @@ namespace heliodrone {
 struct BatteryFamily {
   std::string name;
   int cells = 12;
-  double intercept_g = 0;        // pack mass at zero capacity
-  double slope_g_per_mAh = 0;    // added mass per mAh
-  double max_discharge_c = 25;   // continuous C-rating
+  double intercept_g = 0;                   // pack mass at zero capacity
+  double slope_g_per_mAh = 0;               // added mass per mAh
+  double max_discharge_c = 25;              // continuous C-rating
   std::optional<double> burst_discharge_c;  // the lowest burst C-rating of its packs, when every pack states one
-  double price_usd_per_mAh = 0;  // 0 when unknown
-  double min_capacity_mAh = 0;   // range of the packs the line was fitted to (0: unbounded)
+  double price_usd_per_mAh = 0;             // 0 when unknown
+  double min_capacity_mAh = 0;              // range of the packs the line was fitted to (0: unbounded)
   double max_capacity_mAh = 0;
   std::string source;
 
@@ -35,7 +35,7 @@ struct PackPoint {
   double capacity_mAh = 0;
   double mass_g = 0;
   double max_discharge_c = 0;
-  double price_usd = 0;  // 0 when unknown
+  double price_usd = 0;          // 0 when unknown
   double burst_discharge_c = 0;  // 0 when not stated
 };
 
@@ -43,8 +43,7 @@ struct PackPoint {
 // capacity, or a line whose slope is not positive. The C-rating of the family is the lowest
 // of its packs (so the C check is never optimistic); price per mAh is the mean over packs
 // with a price.
-Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells,
-                                           const std::vector<PackPoint>& packs,
+Expected<BatteryFamily> fit_battery_family(const std::string& name, int cells, const std::vector<PackPoint>& packs,
                                            const std::string& source);
 
 // Nominal pack voltage.

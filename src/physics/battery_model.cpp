@@ -18,8 +18,7 @@ constexpr std::array<double, 12> kVolt{3.165, 3.296, 3.379, 3.462, 3.543, 3.636,
 // 4-point Gauss-Legendre on [-1, 1].
 constexpr std::array<double, 4> kGaussX{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                                         0.8611363115940526};
-constexpr std::array<double, 4> kGaussW{0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                        0.3478548451374538};
+constexpr std::array<double, 4> kGaussW{0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
 
 }  // namespace
 

@@ -38,8 +38,8 @@ enum class OcvCurve {
 
 struct BatteryModel {
   int cells_series = 12;
-  int cells_parallel = 1;      // strings in parallel (Np); capacity_ah is the whole pack's
-  double capacity_ah = 0;      // rated capacity of the whole pack
+  int cells_parallel = 1;  // strings in parallel (Np); capacity_ah is the whole pack's
+  double capacity_ah = 0;  // rated capacity of the whole pack
   OcvCurve ocv = OcvCurve::kLipoTable;
   double nominal_cell_voltage_v = 3.7;  // kNominal only
   double usable_depth_of_discharge = 0.8;
@@ -65,14 +65,14 @@ double pack_ocv_v(const BatteryModel& b, double soc);
 Expected<double> pack_current_a(const BatteryModel& b, double soc, double power_w, double* loaded_v = nullptr);
 
 struct Discharge {
-  double time_s = 0;              // until the DoD or the cut-off voltage
-  double dtime_s_per_w = 0;       // exact derivative of time_s in the power
-  double charge_ah = 0;           // drawn
-  double energy_wh = 0;           // delivered at the terminals (P t)
-  double start_voltage_v = 0;     // loaded, full pack
-  double end_voltage_v = 0;       // loaded, at the stop
+  double time_s = 0;           // until the DoD or the cut-off voltage
+  double dtime_s_per_w = 0;    // exact derivative of time_s in the power
+  double charge_ah = 0;        // drawn
+  double energy_wh = 0;        // delivered at the terminals (P t)
+  double start_voltage_v = 0;  // loaded, full pack
+  double end_voltage_v = 0;    // loaded, at the stop
   double end_soc = 0;
-  double peak_current_a = 0;      // at the stop (lowest voltage, highest current)
+  double peak_current_a = 0;        // at the stop (lowest voltage, highest current)
   bool stopped_by_voltage = false;  // the cut-off came before the DoD
   // Exact derivatives in the power (the optimiser's leaf NLP differentiates through them): the
   // loaded voltage at the stop is the cut-off when that stops the flight (derivative 0), else
@@ -122,6 +122,7 @@ struct MissionDischarge {
 
 // Flies the legs in order from `start_soc`, integrating the state of charge (RK4 steps of at
 // most 5 s). Fails like pack_current_a when a leg's power cannot be delivered.
-Expected<MissionDischarge> discharge_legs(const BatteryModel& b, const std::vector<PowerLeg>& legs, double start_soc = 1.0);
+Expected<MissionDischarge> discharge_legs(const BatteryModel& b, const std::vector<PowerLeg>& legs,
+                                          double start_soc = 1.0);
 
 }  // namespace heliodrone

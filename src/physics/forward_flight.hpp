@@ -30,9 +30,9 @@ struct AirframeDrag {
 };
 
 struct RotorProfile {
-  double solidity = 0.1344;            // sigma (the thesis's blade-element value)
+  double solidity = 0.1344;                 // sigma (the thesis's blade-element value)
   double profile_drag_coefficient = 0.012;  // Cd0 (MCEVS default, citing Johnson 2013)
-  double advance_ratio_factor = 4.65;  // K in (1 + K mu^2) (Johnson; Leishman 4.5-4.7, 3 simple BET)
+  double advance_ratio_factor = 4.65;       // K in (1 + K mu^2) (Johnson; Leishman 4.5-4.7, 3 simple BET)
 };
 
 // Thrust coefficient C_T = T / (rho A (Omega R)^2) of the thesis's blade-element solution, used
@@ -88,13 +88,14 @@ inline double induced_velocity_m_s(double thrust_n, double disk_area_m2, double 
 // Profile power [W] of one rotor at tip speed `tip_speed_m_s` in hover.
 template <class T>
 T hover_profile_power_w(const T& tip_speed_m_s, const T& disk_area_m2, const T& density_kg_m3, const RotorProfile& p) {
-  return p.solidity * p.profile_drag_coefficient / 8.0 * density_kg_m3 * disk_area_m2 * tip_speed_m_s *
-         tip_speed_m_s * tip_speed_m_s;
+  return p.solidity * p.profile_drag_coefficient / 8.0 * density_kg_m3 * disk_area_m2 * tip_speed_m_s * tip_speed_m_s *
+         tip_speed_m_s;
 }
 
 // Induced-power factor kappa that makes kappa T v_h + P0 equal the hover power.
 template <class T>
-T induced_power_factor(const T& hover_power_w, const T& profile_power_w, const T& thrust_n, const T& hover_induced_m_s) {
+T induced_power_factor(const T& hover_power_w, const T& profile_power_w, const T& thrust_n,
+                       const T& hover_induced_m_s) {
   return (hover_power_w - profile_power_w) / (thrust_n * hover_induced_m_s);
 }
 
@@ -104,10 +105,10 @@ inline double airframe_drag_n(const AirframeDrag& a, double density_kg_m3, doubl
 }
 
 struct ForwardFlightPower {
-  double thrust_per_rotor_n = 0;  // sqrt(W^2 + D^2) / n
-  double disk_tilt_rad = 0;       // atan(D / W)
+  double thrust_per_rotor_n = 0;                         // sqrt(W^2 + D^2) / n
+  double disk_tilt_rad = 0;                              // atan(D / W)
   double induced_w = 0, profile_w = 0, parasitic_w = 0;  // per rotor
-  double shaft_power_w = 0;       // per rotor: the sum
+  double shaft_power_w = 0;                              // per rotor: the sum
   double induced_velocity_m_s = 0;
   double advance_ratio = 0;
 };
@@ -138,8 +139,8 @@ inline ForwardFlightPower forward_flight_power(double weight_n, int rotors, doub
 }
 
 // Shaft power per rotor in a vertical climb at `climb_rate_m_s` (>= 0), from the hover split.
-inline double climb_shaft_power_w(double thrust_n, double disk_area_m2, double density_kg_m3, double hover_shaft_power_w,
-                                  double profile_power_w, double climb_rate_m_s) {
+inline double climb_shaft_power_w(double thrust_n, double disk_area_m2, double density_kg_m3,
+                                  double hover_shaft_power_w, double profile_power_w, double climb_rate_m_s) {
   const double vh = hover_induced_velocity_m_s(thrust_n, disk_area_m2, density_kg_m3);
   const double kappa = induced_power_factor(hover_shaft_power_w, profile_power_w, thrust_n, vh);
   const double half = climb_rate_m_s / 2;

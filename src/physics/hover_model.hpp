@@ -25,16 +25,16 @@ inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 
 template <class T>
 struct HoverProperties {
-  T mass_fixed_kg = 0;                   // everything but battery and extra mass [kg]
-  T rotors = 4;                          // rotors sharing the thrust
-  T disk_area_m2 = 0;                    // one rotor
-  T voltage_v = 0;                       // nominal pack voltage
-  T max_thrust_per_rotor_n = kUnlimited; // full throttle; unlimited when unknown
-  T motor_max_current_a = kUnlimited;    // unlimited when the catalogue does not state it
+  T mass_fixed_kg = 0;                    // everything but battery and extra mass [kg]
+  T rotors = 4;                           // rotors sharing the thrust
+  T disk_area_m2 = 0;                     // one rotor
+  T voltage_v = 0;                        // nominal pack voltage
+  T max_thrust_per_rotor_n = kUnlimited;  // full throttle; unlimited when unknown
+  T motor_max_current_a = kUnlimited;     // unlimited when the catalogue does not state it
   T esc_max_current_a = kUnlimited;
-  T battery_intercept_kg = 0;            // battery mass = intercept + slope x capacity
+  T battery_intercept_kg = 0;  // battery mass = intercept + slope x capacity
   T battery_slope_kg_per_mAh = 0;
-  T battery_max_discharge_c = 25;        // continuous C-rating
+  T battery_max_discharge_c = 25;  // continuous C-rating
 };
 
 template <class T>

@@ -28,8 +28,8 @@ namespace heliodrone {
 
 struct MotorConstants {
   double kv_rpm_per_v = 0;
-  double resistance_ohm = 0;            // winding (+ whatever the bench put in series), line-to-line
-  double no_load_current_a = 0;         // I0 at zero speed (extrapolated)
+  double resistance_ohm = 0;               // winding (+ whatever the bench put in series), line-to-line
+  double no_load_current_a = 0;            // I0 at zero speed (extrapolated)
   double no_load_current_a_per_rad_s = 0;  // growth of I0 with speed
   double kt_nm_per_a() const { return 30.0 / (std::numbers::pi * kv_rpm_per_v); }
 };
@@ -46,9 +46,9 @@ struct MotorOperatingPoint {
   T rpm = 0;
   T shaft_power_w = 0;
   T torque_nm = 0;
-  T motor_current_a = 0;   // phase-equivalent DC current through the windings
-  T motor_voltage_v = 0;   // what the ESC must deliver (duty = V / V_bus)
-  T motor_power_w = 0;     // V I, the ESC's output
+  T motor_current_a = 0;  // phase-equivalent DC current through the windings
+  T motor_voltage_v = 0;  // what the ESC must deliver (duty = V / V_bus)
+  T motor_power_w = 0;    // V I, the ESC's output
 };
 
 // Rotor speed [rad/s] that makes `thrust_n` at `density`.
@@ -61,8 +61,8 @@ T propeller_omega_rad_s(const T& thrust_n, const T& density_kg_m3, const Propell
 
 // The motor's state when its propeller makes `thrust_n` (inverse solve, no iteration).
 template <class T>
-MotorOperatingPoint<T> motor_point_at_thrust(const T& thrust_n, const T& density_kg_m3,
-                                             const PropellerCoefficients& p, const MotorConstants& m) {
+MotorOperatingPoint<T> motor_point_at_thrust(const T& thrust_n, const T& density_kg_m3, const PropellerCoefficients& p,
+                                             const MotorConstants& m) {
   MotorOperatingPoint<T> s;
   const double d = p.diameter_m;
   const double d5 = d * d * d * d * d;

@@ -9,9 +9,12 @@
 
 namespace heliodrone {
 
-MomentumPropulsion::MomentumPropulsion(double diameter_m, double pitch_m, double voltage_v,
-                                       PhysicsConstants constants, std::optional<double> max_thrust_n)
-    : diameter_m_(diameter_m), pitch_m_(pitch_m), voltage_v_(voltage_v), constants_(constants),
+MomentumPropulsion::MomentumPropulsion(double diameter_m, double pitch_m, double voltage_v, PhysicsConstants constants,
+                                       std::optional<double> max_thrust_n)
+    : diameter_m_(diameter_m),
+      pitch_m_(pitch_m),
+      voltage_v_(voltage_v),
+      constants_(constants),
       max_thrust_n_(max_thrust_n) {}
 
 Expected<RotorOperatingPoint> MomentumPropulsion::at_thrust(double thrust_n) const {

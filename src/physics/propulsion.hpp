@@ -32,21 +32,21 @@ struct AirAndSupply {
 // the current at the bus voltage. Every model's power is strictly increasing in thrust.
 struct RotorPower {
   double thrust_n = 0;
-  double battery_power_w = 0;          // at the battery terminals, for one rotor
-  double dpower_w_per_n = 0;           // d(battery_power_w)/d(thrust_n) > 0
-  double d2power_w_per_n2 = 0;         // second derivative
-  double battery_current_a = 0;        // battery_power_w / bus voltage
-  double motor_current_a = 0;          // through the motor windings (0 when the model does not know)
-  double shaft_power_w = 0;            // at the propeller (0 when the model does not know)
-  double rpm = 0;                      // 0 when unknown
-  bool from_table = false;             // true: interpolated in measured data; false: a model
+  double battery_power_w = 0;    // at the battery terminals, for one rotor
+  double dpower_w_per_n = 0;     // d(battery_power_w)/d(thrust_n) > 0
+  double d2power_w_per_n2 = 0;   // second derivative
+  double battery_current_a = 0;  // battery_power_w / bus voltage
+  double motor_current_a = 0;    // through the motor windings (0 when the model does not know)
+  double shaft_power_w = 0;      // at the propeller (0 when the model does not know)
+  double rpm = 0;                // 0 when unknown
+  bool from_table = false;       // true: interpolated in measured data; false: a model
 };
 
 // Full-throttle thrust of one rotor and its sensitivities.
 struct MaxThrust {
   double thrust_n = 0;
-  double dthrust_n_per_v = 0;           // to the bus voltage
-  double dthrust_n_per_kg_m3 = 0;       // to the air density
+  double dthrust_n_per_v = 0;      // to the bus voltage
+  double dthrust_n_per_kg_m3 = 0;  // to the air density
 };
 
 class PropulsionModel {

@@ -6,14 +6,15 @@ namespace heliodrone {
 
 const char* to_string(TorqueCoefficientModel m) {
   switch (m) {
-    case TorqueCoefficientModel::kThesisTable: return "thesis-table";
-    case TorqueCoefficientModel::kThesisText: return "thesis-text";
+    case TorqueCoefficientModel::kThesisTable:
+      return "thesis-table";
+    case TorqueCoefficientModel::kThesisText:
+      return "thesis-text";
   }
   return "unknown";
 }
 
-BladeElementHover blade_element_hover(double thrust_n, double diameter_m, double pitch_m,
-                                      const PhysicsConstants& c) {
+BladeElementHover blade_element_hover(double thrust_n, double diameter_m, double pitch_m, const PhysicsConstants& c) {
   BladeElementHover h;
   h.tip_pitch_angle_rad = tip_pitch_angle_rad(diameter_m, pitch_m);
   h.inflow_ratio = inflow_ratio(h.tip_pitch_angle_rad, c);

@@ -80,7 +80,6 @@ T hover_torque_nm(const T& thrust_n, const T& diameter_m, const T& pitch_m, cons
 }
 
 // The whole blade-element state, for reports.
-BladeElementHover blade_element_hover(double thrust_n, double diameter_m, double pitch_m,
-                                      const PhysicsConstants& c);
+BladeElementHover blade_element_hover(double thrust_n, double diameter_m, double pitch_m, const PhysicsConstants& c);
 
 }  // namespace heliodrone

@@ -17,10 +17,11 @@ double arm_length_m(int rotors, double diameter_m, double tip_clearance) {
 
 double frame_mass_kg(const FrameMassModel& model, int rotors, double diameter_m) {
   switch (model.kind) {
-    case FrameMassModel::Kind::kFixed: return model.fixed_kg;
+    case FrameMassModel::Kind::kFixed:
+      return model.fixed_kg;
     case FrameMassModel::Kind::kFromPropellerDiameter:
-      return model.hub_kg + rotors * model.tubes_per_arm * model.tube_kg_per_m *
-                                arm_length_m(rotors, diameter_m, model.tip_clearance);
+      return model.hub_kg +
+             rotors * model.tubes_per_arm * model.tube_kg_per_m * arm_length_m(rotors, diameter_m, model.tip_clearance);
   }
   return model.fixed_kg;
 }

@@ -16,11 +16,11 @@ namespace heliodrone {
 struct FrameMassModel {
   enum class Kind { kFixed, kFromPropellerDiameter };
   Kind kind = Kind::kFixed;
-  double fixed_kg = 0;             // kFixed: the whole frame, FC and cabling
-  double hub_kg = 0;               // kFromPropellerDiameter: centre plate, FC, cabling
-  double tube_kg_per_m = 0.045;    // arm tube linear mass
+  double fixed_kg = 0;           // kFixed: the whole frame, FC and cabling
+  double hub_kg = 0;             // kFromPropellerDiameter: centre plate, FC, cabling
+  double tube_kg_per_m = 0.045;  // arm tube linear mass
   double tubes_per_arm = 1;
-  double tip_clearance = 0.1;      // gap between neighbouring propeller tips, share of D
+  double tip_clearance = 0.1;  // gap between neighbouring propeller tips, share of D
 };
 
 // Frame mass [kg] for `rotors` arms sized so neighbouring propellers of `diameter_m` clear.
@@ -41,11 +41,11 @@ struct HoverResult {
   double auw_kg = 0;
   double thrust_per_rotor_n = 0;
   double battery_voltage_v = 0;
-  RotorOperatingPoint rotor;           // one rotor at hover
-  double battery_current_a = 0;        // all motors plus the avionics share
+  RotorOperatingPoint rotor;     // one rotor at hover
+  double battery_current_a = 0;  // all motors plus the avionics share
   double flight_time_s = 0;
-  double battery_max_current_a = 0;    // C-rating x capacity
-  double battery_current_margin = 0;   // max current over drawn current
+  double battery_max_current_a = 0;        // C-rating x capacity
+  double battery_current_margin = 0;       // max current over drawn current
   std::optional<double> thrust_to_weight;  // max thrust over hover thrust, when max is known
 };
 

@@ -9,8 +9,7 @@
 
 namespace heliodrone {
 
-Expected<DataPropulsion> DataPropulsion::from_combination(const Combination& combination,
-                                                          double battery_voltage_v,
+Expected<DataPropulsion> DataPropulsion::from_combination(const Combination& combination, double battery_voltage_v,
                                                           const PhysicsConstants& constants,
                                                           std::optional<PropellerGeometry> geometry) {
   auto fail = [&](const std::string& message) {
@@ -38,7 +37,8 @@ Expected<DataPropulsion> DataPropulsion::from_combination(const Combination& com
   std::vector<double> thrust, power, current, rpm, torque;
   bool all_current = true, all_rpm = true, all_torque = true;
   for (const auto& p : points) {
-    if (!(p.power_w > 0)) return fail(fmt::format("power {} W at {} % throttle must be positive", p.power_w, p.throttle_pct));
+    if (!(p.power_w > 0))
+      return fail(fmt::format("power {} W at {} % throttle must be positive", p.power_w, p.throttle_pct));
     thrust.push_back(p.thrust_g * n_per_g);
     power.push_back(p.power_w);
     all_current = all_current && p.current_a && *p.current_a > 0;

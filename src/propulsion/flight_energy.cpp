@@ -54,8 +54,8 @@ Expected<LegEnergy> level_flight_power(const PropulsionModel& propulsion, const 
   auto hs = hover_shaft(*hover);
   if (!hs) return hs.error();
   const double area = disk_area_m2(drone.diameter_m);
-  const auto f = forward_flight_power(weight, drone.rotors, area, rho, *hs, tip_speed(*hover, t_h, drone.diameter_m, rho),
-                                      airspeed_m_s, c.drag, c.profile);
+  const auto f = forward_flight_power(weight, drone.rotors, area, rho, *hs,
+                                      tip_speed(*hover, t_h, drone.diameter_m, rho), airspeed_m_s, c.drag, c.profile);
   auto e = at_shaft_power(propulsion, drone, c, t_h, *hover, f.shaft_power_w, f.thrust_per_rotor_n);
   if (!e) return e.error();
   e->airspeed_m_s = airspeed_m_s;
@@ -104,9 +104,10 @@ Expected<LegEnergy> climb_energy(const PropulsionModel& propulsion, const Flight
   return e;
 }
 
-Expected<LegEnergy> descent_energy(const PropulsionModel& propulsion, const FlightDrone& drone, const FlightConditions& c,
-                                   double height_m, double descent_rate_m_s) {
-  if (!(descent_rate_m_s > 0) || !(height_m >= 0)) return bad("a descent needs a positive rate and a non-negative height");
+Expected<LegEnergy> descent_energy(const PropulsionModel& propulsion, const FlightDrone& drone,
+                                   const FlightConditions& c, double height_m, double descent_rate_m_s) {
+  if (!(descent_rate_m_s > 0) || !(height_m >= 0))
+    return bad("a descent needs a positive rate and a non-negative height");
   auto e = level_flight_power(propulsion, drone, c, 0.0);
   if (!e) return e.error();
   e->duration_s = height_m / descent_rate_m_s;
@@ -133,8 +134,8 @@ Expected<TakeoffCheck> takeoff_check(const PropulsionModel& propulsion, const Fl
   auto peak = propulsion.power_at(t.accel_thrust_per_rotor_n, c.where);
   if (!peak) return peak.error();
   const double accel_s = climb_rate_m_s / accel_m_s2;
-  t.peak_battery_power_w = std::max(drone.rotors * peak->battery_power_w + c.avionics_w + c.payload_electronics_w,
-                                    climb->battery_power_w);
+  t.peak_battery_power_w =
+      std::max(drone.rotors * peak->battery_power_w + c.avionics_w + c.payload_electronics_w, climb->battery_power_w);
   t.peak_battery_current_a = t.peak_battery_power_w / c.where.bus_voltage_v;
   t.peak_motor_current_a = peak->motor_current_a;
   t.energy_j = t.climb.energy_j + (t.peak_battery_power_w - climb->battery_power_w) * accel_s;
@@ -156,8 +157,9 @@ Expected<LegPowerFactors> leg_power_factors(double mass_kg, int rotors, double d
                                             double gravity_m_s2) {
   if (!(mass_kg > 0) || rotors < 1 || !(diameter_m > 0) || !(density_kg_m3 > 0) || !(hover_battery_w > 0) ||
       !(drive_efficiency > 0 && drive_efficiency <= 1) || !(speed_m_s >= 0) || !(climb_rate_m_s >= 0)) {
-    return bad("leg powers need a positive mass, rotor count, diameter, density, hover power and drive efficiency "
-               "in (0, 1], and a non-negative speed and climb rate");
+    return bad(
+        "leg powers need a positive mass, rotor count, diameter, density, hover power and drive efficiency "
+        "in (0, 1], and a non-negative speed and climb rate");
   }
   const double weight = mass_kg * gravity_m_s2;
   const double t = weight / rotors;
@@ -166,13 +168,15 @@ Expected<LegPowerFactors> leg_power_factors(double mass_kg, int rotors, double d
   const double tip = std::sqrt(t / (kHoverThrustCoefficient * density_kg_m3 * area));
   const double p0 = hover_profile_power_w(tip, area, density_kg_m3, profile);
   if (!(p0 < shaft)) {
-    return bad(fmt::format("a hover power of {:g} W is below the rotors' own profile power ({:g} W): check the "
-                           "drone's mass, rotors and propeller",
-                           hover_battery_w, p0 * rotors / drive_efficiency));
+    return bad(
+        fmt::format("a hover power of {:g} W is below the rotors' own profile power ({:g} W): check the "
+                    "drone's mass, rotors and propeller",
+                    hover_battery_w, p0 * rotors / drive_efficiency));
   }
   LegPowerFactors f;
-  f.cruise = forward_flight_power(weight, rotors, area, density_kg_m3, shaft, tip, speed_m_s, drag, profile).shaft_power_w /
-             shaft;
+  f.cruise =
+      forward_flight_power(weight, rotors, area, density_kg_m3, shaft, tip, speed_m_s, drag, profile).shaft_power_w /
+      shaft;
   f.climb = climb_shaft_power_w(t, area, density_kg_m3, shaft, p0, climb_rate_m_s) / shaft;
   return f;
 }

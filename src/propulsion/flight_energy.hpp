@@ -30,15 +30,15 @@ namespace heliodrone {
 inline constexpr double kAssumedDriveEfficiency = 0.8;
 
 struct FlightDrone {
-  double mass_kg = 0;      // all-up mass on this leg
+  double mass_kg = 0;  // all-up mass on this leg
   int rotors = 4;
-  double diameter_m = 0;   // propeller
+  double diameter_m = 0;  // propeller
 };
 
 struct FlightConditions {
-  AirAndSupply where;                  // air density and bus voltage
-  double avionics_w = 0;               // flight controller, radios, GNSS, computers
-  double payload_electronics_w = 0;    // what the payload draws from the drone's battery
+  AirAndSupply where;                // air density and bus voltage
+  double avionics_w = 0;             // flight controller, radios, GNSS, computers
+  double payload_electronics_w = 0;  // what the payload draws from the drone's battery
   AirframeDrag drag;
   RotorProfile profile;
   double gravity_m_s2 = 9.81;
@@ -46,9 +46,9 @@ struct FlightConditions {
 
 struct LegEnergy {
   double duration_s = 0;
-  double battery_power_w = 0;        // all rotors + avionics + payload electronics
+  double battery_power_w = 0;  // all rotors + avionics + payload electronics
   double energy_j = 0;
-  double thrust_per_rotor_n = 0;     // aerodynamic thrust in this state
+  double thrust_per_rotor_n = 0;         // aerodynamic thrust in this state
   double equivalent_hover_thrust_n = 0;  // where the propulsion model was asked
   double airspeed_m_s = 0;
 };
@@ -78,19 +78,19 @@ Expected<LegEnergy> descent_energy(const PropulsionModel& propulsion, const Flig
                                    const FlightConditions& conditions, double height_m, double descent_rate_m_s);
 
 struct TakeoffRatings {
-  std::optional<double> motor_peak_current_a;    // per motor
-  std::optional<double> esc_peak_current_a;      // per ESC (burst, else continuous)
-  std::optional<double> battery_max_current_a;   // C-rating x capacity
+  std::optional<double> motor_peak_current_a;   // per motor
+  std::optional<double> esc_peak_current_a;     // per ESC (burst, else continuous)
+  std::optional<double> battery_max_current_a;  // C-rating x capacity
 };
 
 struct TakeoffCheck {
-  LegEnergy climb;                  // the steady climb to the height
+  LegEnergy climb;                      // the steady climb to the height
   double accel_thrust_per_rotor_n = 0;  // thrust to accelerate upward at the given rate
   double peak_battery_power_w = 0;
-  double peak_battery_current_a = 0;    // at the bus voltage
-  double peak_motor_current_a = 0;      // per motor (0 when the model does not know)
-  double energy_j = 0;                  // acceleration (short) + climb
-  bool thrust_ok = true;    // the acceleration thrust is within full-throttle thrust
+  double peak_battery_current_a = 0;  // at the bus voltage
+  double peak_motor_current_a = 0;    // per motor (0 when the model does not know)
+  double energy_j = 0;                // acceleration (short) + climb
+  bool thrust_ok = true;              // the acceleration thrust is within full-throttle thrust
   bool motor_ok = true, esc_ok = true, battery_ok = true;
 };
 
@@ -119,8 +119,8 @@ struct LegPowerFactors {
 };
 Expected<LegPowerFactors> leg_power_factors(double mass_kg, int rotors, double diameter_m, double density_kg_m3,
                                             double hover_battery_w, double drive_efficiency, const AirframeDrag& drag,
-                                            double speed_m_s, double climb_rate_m_s,
-                                            const RotorProfile& profile = {}, double gravity_m_s2 = 9.81);
+                                            double speed_m_s, double climb_rate_m_s, const RotorProfile& profile = {},
+                                            double gravity_m_s2 = 9.81);
 
 // Thrust reserve to hold position in a steady wind plus a gust of `gust_m_s`. Fails when the
 // model does not know its full-throttle thrust.

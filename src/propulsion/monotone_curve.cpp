@@ -7,8 +7,7 @@
 
 namespace heliodrone {
 
-Expected<MonotoneCurve> MonotoneCurve::fit(const std::vector<double>& x, const std::vector<double>& y,
-                                           Space space) {
+Expected<MonotoneCurve> MonotoneCurve::fit(const std::vector<double>& x, const std::vector<double>& y, Space space) {
   auto fail = [](std::string message) { return Error{ErrorCode::kInvalidInput, std::move(message), {}}; };
   if (x.size() != y.size()) return fail("interpolation needs as many y values as x values");
   if (x.size() < 2) return fail(fmt::format("interpolation needs at least two points, has {}", x.size()));

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include "core/units.hpp"
 
@@ -104,7 +104,8 @@ CoefficientLaw fit_law(const std::vector<LawSample>& samples, int max_terms) {
     w.push_back(s.weight);
   }
   const auto x = weighted_lsq(rows, y, w, static_cast<int>(cols.size()));
-  for (std::size_t i = 0; i < cols.size(); ++i) law.c[static_cast<std::size_t>(cols[i])] = x(static_cast<Eigen::Index>(i));
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    law.c[static_cast<std::size_t>(cols[i])] = x(static_cast<Eigen::Index>(i));
   law.diameter_min_m = *std::min_element(ds.begin(), ds.end());
   law.diameter_max_m = *std::max_element(ds.begin(), ds.end());
   law.samples = static_cast<int>(samples.size());
@@ -123,7 +124,8 @@ std::string pooled_propeller_class(int blades) { return fmt::format("any {}-blad
 
 Expected<MotorConstants> PropulsionFit::motor_constants(const Motor& motor) const {
   if (!(motor.kv_rpm_per_v > 0) || !(motor.mass_g > 0)) {
-    return Error{ErrorCode::kInvalidInput, fmt::format("motor {} needs a Kv and a mass for the motor model", motor.id), {}};
+    return Error{
+        ErrorCode::kInvalidInput, fmt::format("motor {} needs a Kv and a mass for the motor model", motor.id), {}};
   }
   MotorConstants m;
   m.kv_rpm_per_v = motor.kv_rpm_per_v;
@@ -141,9 +143,11 @@ Expected<MotorConstants> PropulsionFit::motor_constants(const Motor& motor) cons
 
 Expected<MotorPropellerModel> PropulsionFit::model_for(const Motor& motor, const Propeller& propeller) const {
   auto fail = [&](const std::string& why) {
-    return Error{ErrorCode::kInvalidInput, fmt::format("motor {} with propeller {}: {}", motor.id, propeller.id, why), {}};
+    return Error{
+        ErrorCode::kInvalidInput, fmt::format("motor {} with propeller {}: {}", motor.id, propeller.id, why), {}};
   };
-  if (!(propeller.diameter_in > 0) || !(propeller.pitch_in > 0)) return fail("the propeller needs a diameter and a pitch");
+  if (!(propeller.diameter_in > 0) || !(propeller.pitch_in > 0))
+    return fail("the propeller needs a diameter and a pitch");
   auto mc = motor_constants(motor);
   if (!mc) return mc.error();
   MotorPropellerModel m;
@@ -214,7 +218,8 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
         const double n = *q.rpm / 60.0;
         cts.push_back(q.thrust_g * g / (rho * n * n * d4));
       }
-      if (q.thrust_g >= options.hover_band_min * tmax && q.thrust_g <= options.hover_band_max * tmax) t.band.push_back(&q);
+      if (q.thrust_g >= options.hover_band_min * tmax && q.thrust_g <= options.hover_band_max * tmax)
+        t.band.push_back(&q);
     }
     t.median_ct = median(cts);
     if (!t.band.empty()) tables.push_back(std::move(t));
@@ -247,13 +252,15 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
 
   auto ct_of = [&](const Table& t) {
     if (auto it = fit.propeller_ct.find(t.propeller->id); it != fit.propeller_ct.end()) return it->second;
-    const auto& law = fit.ct_law.count(t.cls) ? fit.ct_law.at(t.cls) : fit.ct_law.at(pooled_propeller_class(t.propeller->blades));
+    const auto& law =
+        fit.ct_law.count(t.cls) ? fit.ct_law.at(t.cls) : fit.ct_law.at(pooled_propeller_class(t.propeller->blades));
     return law.at(t.beta, t.diameter_m);
   };
   for (const auto& t : tables) {
     if (!fit.ct_law.count(t.cls) && !fit.ct_law.count(pooled_propeller_class(t.propeller->blades))) {
       return Error{ErrorCode::kInvalidInput,
-                   fmt::format("no table of class {} has rpm, so its thrust coefficient cannot be fitted", t.cls), {}};
+                   fmt::format("no table of class {} has rpm, so its thrust coefficient cannot be fitted", t.cls),
+                   {}};
     }
   }
 
@@ -261,8 +268,8 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
   // Column layout: each class's enabled terms, then f0, f1, r (loss columns used by a table
   // only when the catalogue lacks that figure).
   auto cp_solve = [&](bool pooled, const std::optional<MotorLossLaw>& fixed_loss,
-                      const std::map<std::string, CoefficientLaw>* previous_cp,
-                      const MotorLossLaw& previous_loss) -> Expected<std::pair<std::map<std::string, CoefficientLaw>, MotorLossLaw>> {
+                      const std::map<std::string, CoefficientLaw>* previous_cp, const MotorLossLaw& previous_loss)
+      -> Expected<std::pair<std::map<std::string, CoefficientLaw>, MotorLossLaw>> {
     auto cls_of = [&](const Table& t) -> const std::string& { return pooled ? t.pooled_cls : t.cls; };
     std::map<std::string, std::vector<double>> betas, ds;
     for (const auto& t : tables) {
@@ -317,13 +324,14 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
           double shaft = 0.85 * options.esc_efficiency * q->power_w;
           if (prev) shaft = std::max(0.0, prev->at(t.beta, t.diameter_m)) * base;
           const MotorLossLaw& l = fixed_loss ? *fixed_loss : previous_loss;
-          const double i0 = t.no_load_a ? *t.no_load_a
-                                        : (l.friction_nm_per_kg + l.friction_nm_s_per_kg * omega) * t.mass_kg / t.kt;
+          const double i0 =
+              t.no_load_a ? *t.no_load_a : (l.friction_nm_per_kg + l.friction_nm_s_per_kg * omega) * t.mass_kg / t.kt;
           const double im = shaft / omega / t.kt + (previous_cp || t.no_load_a ? i0 : 0.0);
           std::vector<double> row(static_cast<std::size_t>(kk), 0.0);
           double rhs = options.esc_efficiency * q->power_w;
           for (int j = 0; j < 4; ++j)
-            if (cols[static_cast<std::size_t>(j)] >= 0) row[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = base * f[static_cast<std::size_t>(j)];
+            if (cols[static_cast<std::size_t>(j)] >= 0)
+              row[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = base * f[static_cast<std::size_t>(j)];
           if (t.no_load_a) {
             rhs -= t.kt * *t.no_load_a * omega;
           } else if (fixed_loss) {
@@ -351,7 +359,8 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
           const auto f = features(s.pitch_m / s.diameter_m, s.diameter_m);
           std::vector<double> row(static_cast<std::size_t>(kk), 0.0);
           for (int j = 0; j < 4; ++j)
-            if (cols[static_cast<std::size_t>(j)] >= 0) row[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = f[static_cast<std::size_t>(j)] / s.cp;
+            if (cols[static_cast<std::size_t>(j)] >= 0)
+              row[static_cast<std::size_t>(cols[static_cast<std::size_t>(j)])] = f[static_cast<std::size_t>(j)] / s.cp;
           rows.push_back(std::move(row));
           y.push_back(1.0);
           w.push_back(1.0 / per_prop[s.propeller_id]);
@@ -376,7 +385,8 @@ Expected<PropulsionFit> fit_propulsion(const Catalog& catalog, const std::vector
       for (const auto& [cls, cols] : col_of) {
         CoefficientLaw law;
         for (int j = 0; j < 4; ++j)
-          if (cols[static_cast<std::size_t>(j)] >= 0) law.c[static_cast<std::size_t>(j)] = x(cols[static_cast<std::size_t>(j)]);
+          if (cols[static_cast<std::size_t>(j)] >= 0)
+            law.c[static_cast<std::size_t>(j)] = x(cols[static_cast<std::size_t>(j)]);
         law.diameter_min_m = *std::min_element(ds[cls].begin(), ds[cls].end());
         law.diameter_max_m = *std::max_element(ds[cls].begin(), ds[cls].end());
         law.samples = static_cast<int>(ds[cls].size());

@@ -48,8 +48,8 @@ std::string propeller_class(const Propeller& p);
 std::string pooled_propeller_class(int blades);
 
 struct MotorLossLaw {
-  double friction_nm_per_kg = 0;          // f0: Kt I0 = f0 m at zero speed
-  double friction_nm_s_per_kg = 0;        // f1: growth of Kt I0 with omega, per kg
+  double friction_nm_per_kg = 0;            // f0: Kt I0 = f0 m at zero speed
+  double friction_nm_s_per_kg = 0;          // f1: growth of Kt I0 with omega, per kg
   double resistance_ohm_kg_a2_per_nm2 = 0;  // r: R = r Kt^2 / m
 };
 
@@ -82,8 +82,8 @@ struct PropulsionFit {
   std::map<std::string, double> propeller_ct;            // measured median Ct of a propeller
   MotorLossLaw loss;
   std::map<std::string, double> motor_effect, propeller_effect;  // ln of the power factor
-  int combinations = 0;  // tables used
-  int points = 0;        // hover-band points used
+  int combinations = 0;                                          // tables used
+  int points = 0;                                                // hover-band points used
 
   // Motor constants: the catalogue's resistance and no-load current when it states them, the
   // loss law otherwise. Fails for a motor without Kv or mass.

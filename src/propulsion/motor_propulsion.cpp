@@ -83,12 +83,12 @@ Expected<RotorOperatingPoint> MotorPropulsion::at_thrust(double thrust_n) const 
   if (!p) return p.error();
   const double max_n = *max_thrust_n();
   if (thrust_n > max_n * (1 + 1e-12)) {
-    return Error{ErrorCode::kInfeasible,
-                 fmt::format("motor {} with propeller {}: {:.0f} g of thrust per rotor is beyond its full-throttle "
-                             "thrust at {:.1f} V ({:.0f} g, motor model)",
-                             model_.motor_id, model_.propeller_id, thrust_n * 1000 / 9.81, pack_voltage_v_,
-                             max_n * 1000 / 9.81),
-                 {}};
+    return Error{
+        ErrorCode::kInfeasible,
+        fmt::format("motor {} with propeller {}: {:.0f} g of thrust per rotor is beyond its full-throttle "
+                    "thrust at {:.1f} V ({:.0f} g, motor model)",
+                    model_.motor_id, model_.propeller_id, thrust_n * 1000 / 9.81, pack_voltage_v_, max_n * 1000 / 9.81),
+        {}};
   }
   RotorOperatingPoint op;
   op.thrust_n = thrust_n;
@@ -105,7 +105,8 @@ Expected<RotorPower> MotorPropulsion::power_at(double thrust_n, const AirAndSupp
     return Error{ErrorCode::kInvalidInput, fmt::format("thrust {} N must be positive", thrust_n), {}};
   }
   if (!(where.air_density_kg_m3 > 0)) {
-    return Error{ErrorCode::kInvalidInput, fmt::format("air density {} kg/m^3 must be positive", where.air_density_kg_m3), {}};
+    return Error{
+        ErrorCode::kInvalidInput, fmt::format("air density {} kg/m^3 must be positive", where.air_density_kg_m3), {}};
   }
   return motor_rotor_power(model_, thrust_n, where);
 }

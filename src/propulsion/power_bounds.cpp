@@ -12,8 +12,8 @@ Expected<PowerLawBound> power_law_lower_bound(const PropulsionModel& model, cons
                                               double thrust_lo_n, double thrust_hi_n, int pieces) {
   if (!(thrust_lo_n > 0) || !(thrust_hi_n > thrust_lo_n) || pieces < 1) {
     return Error{ErrorCode::kInvalidInput,
-                 fmt::format("power bound needs 0 < thrust_lo < thrust_hi and pieces >= 1 (got {}, {}, {})", thrust_lo_n,
-                             thrust_hi_n, pieces),
+                 fmt::format("power bound needs 0 < thrust_lo < thrust_hi and pieces >= 1 (got {}, {}, {})",
+                             thrust_lo_n, thrust_hi_n, pieces),
                  {}};
   }
   PowerLawBound b;

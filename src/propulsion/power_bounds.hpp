@@ -18,7 +18,7 @@
 namespace heliodrone {
 
 struct PowerLawBound {
-  double k = 0;          // W / N^1.5: P(T) >= k T^1.5 on the range
+  double k = 0;  // W / N^1.5: P(T) >= k T^1.5 on the range
   double thrust_lo_n = 0, thrust_hi_n = 0;
   int pieces = 0;
 };

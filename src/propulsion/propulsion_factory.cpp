@@ -9,9 +9,12 @@ namespace heliodrone {
 
 const char* to_string(PropulsionKind kind) {
   switch (kind) {
-    case PropulsionKind::kMomentum: return "momentum";
-    case PropulsionKind::kData: return "data";
-    case PropulsionKind::kMotor: return "motor";
+    case PropulsionKind::kMomentum:
+      return "momentum";
+    case PropulsionKind::kData:
+      return "data";
+    case PropulsionKind::kMotor:
+      return "motor";
   }
   return "unknown";
 }
@@ -46,10 +49,12 @@ Expected<std::unique_ptr<PropulsionModel>> make_propulsion(const PropulsionReque
       return m;
     }
     case PropulsionKind::kMotor: {
-      if (!r.fit || !r.motor || !r.propeller) return fail("motor propulsion needs a fitted motor model, a motor and a propeller");
+      if (!r.fit || !r.motor || !r.propeller)
+        return fail("motor propulsion needs a fitted motor model, a motor and a propeller");
       auto m = r.fit->model_for(*r.motor, *r.propeller);
       if (!m) return m.error();
-      std::unique_ptr<PropulsionModel> p = std::make_unique<MotorPropulsion>(*m, r.battery_voltage_v, r.air_density_kg_m3);
+      std::unique_ptr<PropulsionModel> p =
+          std::make_unique<MotorPropulsion>(*m, r.battery_voltage_v, r.air_density_kg_m3);
       return p;
     }
   }

@@ -55,7 +55,8 @@ Error pythonic(Error e) {
   static const std::pair<const char*, const char*> kWords[] = {
       {"--resume", "resume=True"}, {"another --out", "another out="}, {"--out", "out="}};
   for (const auto& [cli, py] : kWords) {
-    for (std::size_t at = e.message.find(cli); at != std::string::npos; at = e.message.find(cli, at + std::strlen(py))) {
+    for (std::size_t at = e.message.find(cli); at != std::string::npos;
+         at = e.message.find(cli, at + std::strlen(py))) {
       e.message.replace(at, std::strlen(cli), py);
     }
   }
@@ -115,11 +116,13 @@ class KeepPythonSignals {
   }
 
  private:
-  struct sigaction int_ {}, term_ {};
+  struct sigaction int_ {
+  }, term_{};
 };
 
 py::object design(const std::string& path, const py::dict& overrides, const std::string& solver,
-                  const std::optional<std::string>& nlp, int top, const std::optional<std::string>& catalog, bool explain) {
+                  const std::optional<std::string>& nlp, int top, const std::optional<std::string>& catalog,
+                  bool explain) {
   KeepPythonSignals keep;
   auto f = heliodrone::load_formulation(path, overrides_of(overrides));
   if (!f) raise(f.error());
@@ -141,7 +144,8 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
     if (!r) raise(r.error());
     return from_json(r->to_json());
   }
-  if (!f->design) raise(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section", {path, 0, 0, "design"}});
+  if (!f->design)
+    raise(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section", {path, 0, 0, "design"}});
   heliodrone::jobs::DesignJobOptions o;
   o.solver = solver;
   o.nlp = nlp.value_or(std::string(heliodrone::option_record("design.nlp").default_text));
@@ -199,17 +203,19 @@ PYBIND11_MODULE(heliodrone, m) {
   m.attr("Error") = py::handle(g_error);
   // Keyword defaults and help from the option records (core/options.hpp), as the command line's.
   const auto& rec = [](const char* id) -> const heliodrone::OptionRecord& { return heliodrone::option_record(id); };
-  const std::string design_doc = fmt::format(
-      "\nsolver: {}; nlp: {} (default {}; {} for the coupled job); top: {}.", rec("design.solver").allowed_text(),
-      rec("design.nlp").allowed_text(), rec("design.nlp").default_text, rec("coupled.nlp").default_text,
-      rec("design.top").allowed_text());
+  const std::string design_doc =
+      fmt::format("\nsolver: {}; nlp: {} (default {}; {} for the coupled job); top: {}.",
+                  rec("design.solver").allowed_text(), rec("design.nlp").allowed_text(), rec("design.nlp").default_text,
+                  rec("coupled.nlp").default_text, rec("design.top").allowed_text());
   m.def("design", &design, py::arg("formulation_path"), py::arg("overrides") = py::dict(),
         py::arg("solver") = std::string(rec("design.solver").default_text), py::arg("nlp") = py::none(),
         py::arg("top") = 1, py::arg("catalog") = py::none(), py::arg("explain") = true,
         ("Solve one formulation (the design optimiser, or the coupled job for a formulation with [field]/[path]).\n"
-        "overrides: {\"design.payload.water_g\": 800, \"design.rotors\": [4, 6]} set formulation keys before\n"
-        "reading (checked like the file's). Returns the JSON of `heliodrone design --format json` as a dict.\n"
-        "Raises heliodrone.Error (file:line:column) for bad input." + design_doc).c_str());
+         "overrides: {\"design.payload.water_g\": 800, \"design.rotors\": [4, 6]} set formulation keys before\n"
+         "reading (checked like the file's). Returns the JSON of `heliodrone design --format json` as a dict.\n"
+         "Raises heliodrone.Error (file:line:column) for bad input." +
+         design_doc)
+            .c_str());
   m.def("batch", &batch, py::arg("study_path"), py::arg("jobs") = 1, py::arg("out") = py::none(),
         py::arg("resume") = false, py::arg("shard") = py::none(), py::arg("time_limit_per_case") = py::none(),
         "Run a batch study (heliodrone batch) on `jobs` worker processes. Returns its records (one dict per case,\n"

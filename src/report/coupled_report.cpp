@@ -1,8 +1,8 @@
 #include "report/coupled_report.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -84,7 +84,8 @@ void run_gnuplot(const std::vector<fs::path>& scripts, const fs::path& log) {
   waitpid(pid, &status, 0);
   OutputFiles::set_child_process(0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw HeliodroneError(Error{ErrorCode::kIo, "gnuplot failed: " + read_text(log), SourcePos{script.string(), 0, 0, ""}});
+    throw HeliodroneError(
+        Error{ErrorCode::kIo, "gnuplot failed: " + read_text(log), SourcePos{script.string(), 0, 0, ""}});
   }
 }
 
@@ -133,10 +134,14 @@ constexpr LegStyle kLegStyles[] = {
 
 const char* sizer_objective_text(DesignObjective o) {
   switch (o) {
-    case DesignObjective::kMinMass: return "lightest";
-    case DesignObjective::kMinCost: return "cheapest";
-    case DesignObjective::kMaxFlightTime: return "longest-flying";
-    default: return to_string(o);
+    case DesignObjective::kMinMass:
+      return "lightest";
+    case DesignObjective::kMinCost:
+      return "cheapest";
+    case DesignObjective::kMaxFlightTime:
+      return "longest-flying";
+    default:
+      return to_string(o);
   }
 }
 
@@ -270,13 +275,13 @@ std::string hms_text(double seconds) {
   return fmt::format("{} s", r);
 }
 
-std::string plant_name(const CoupledReport& r) {
-  return r.field && !r.field->name.empty() ? r.field->name : r.name;
-}
+std::string plant_name(const CoupledReport& r) { return r.field && !r.field->name.empty() ? r.field->name : r.name; }
 
 std::string coupled_summary(const CoupledReport& r) {
   std::string s;
-  auto row = [&s](const std::string& label, const std::string& value) { s += fmt::format("  {:<24}{}\n", label, value); };
+  auto row = [&s](const std::string& label, const std::string& value) {
+    s += fmt::format("  {:<24}{}\n", label, value);
+  };
   const auto& pe = r.loop.design;
   const auto& d = *pe.drone;
   const auto& p = r.final_run;
@@ -285,25 +290,26 @@ std::string coupled_summary(const CoupledReport& r) {
                    r.loop.iterations.size(), plant != r.name ? fmt::format(" ({})", r.name) : std::string());
   s += fmt::format("  sizer: {}\n", r.sizer);
   if (r.field) {
-    s += fmt::format("  field: {} heliostats, {:.0f} m^2 of mirror ({:.1f} to {:.1f} m^2 each)\n", r.field->heliostats.size(),
-                     r.field->total_area_m2(),
-                     r.field->heliostats.empty() ? 0.0
-                                                 : std::min_element(r.field->heliostats.begin(), r.field->heliostats.end(),
-                                                                    [](const Heliostat& a, const Heliostat& b) {
-                                                                      return a.area_m2 < b.area_m2;
-                                                                    })->area_m2,
-                     r.field->heliostats.empty() ? 0.0
-                                                 : std::max_element(r.field->heliostats.begin(), r.field->heliostats.end(),
-                                                                    [](const Heliostat& a, const Heliostat& b) {
-                                                                      return a.area_m2 < b.area_m2;
-                                                                    })->area_m2);
+    s +=
+        fmt::format("  field: {} heliostats, {:.0f} m^2 of mirror ({:.1f} to {:.1f} m^2 each)\n",
+                    r.field->heliostats.size(), r.field->total_area_m2(),
+                    r.field->heliostats.empty()
+                        ? 0.0
+                        : std::min_element(r.field->heliostats.begin(), r.field->heliostats.end(),
+                                           [](const Heliostat& a, const Heliostat& b) { return a.area_m2 < b.area_m2; })
+                              ->area_m2,
+                    r.field->heliostats.empty()
+                        ? 0.0
+                        : std::max_element(r.field->heliostats.begin(), r.field->heliostats.end(),
+                                           [](const Heliostat& a, const Heliostat& b) { return a.area_m2 < b.area_m2; })
+                              ->area_m2);
   }
   for (const auto& n : r.loop.notes) s += fmt::format("  note: {}\n", n);
   s += "\nThe loop (docs/model.md section 3)\n";
   s += fmt::format("  {:>2}  {:>8}  {:>6}  {:>8}  {:>13}  {:>8}  {:>6}  {:>8}  {:>9}  {:>9}  {:>6}\n", "it", "water",
                    "drones", "stations", "airborne/day", "longest", "cycles", "design", "drone", "water", "run");
-  s += fmt::format("  {:>2}  {:>8}  {:>6}  {:>8}  {:>13}  {:>8}  {:>6}  {:>8}  {:>9}  {:>9}  {:>6}\n", "", "in [L]", "", "",
-                   "(per drone)", "[min]", "", "[min]", "[min]", "out [L]", "cycles");
+  s += fmt::format("  {:>2}  {:>8}  {:>6}  {:>8}  {:>13}  {:>8}  {:>6}  {:>8}  {:>9}  {:>9}  {:>6}\n", "", "in [L]", "",
+                   "", "(per drone)", "[min]", "", "[min]", "[min]", "out [L]", "cycles");
   for (const auto& it : r.loop.iterations) {
     s += fmt::format("  {:>2}  {:>8.3f}  {:>6}  {:>8}  {:>13}  {:>8.1f}  {:>6}  {:>8.1f}  {:>9}  {:>9.3f}  {:>6}\n",
                      it.iteration, it.water_in_l, it.drones, it.stations, hms_text(it.airborne_per_day_s),
@@ -324,8 +330,9 @@ std::string coupled_summary(const CoupledReport& r) {
   row("battery", fmt::format("{} {}S {:.0f} mAh ({:.0f} g)", d.battery, d.cells, d.capacity_mAh, d.battery_g));
   row("ESC", fmt::format("{} x {}", d.rotors, d.esc));
   if (d.max_thrust_g > 0) {
-    row("thrust at hover", fmt::format("{:.1f} kg, {:.0f} % of the {:.1f} kg full-throttle thrust", d.hover_thrust_g / 1000,
-                                       100 * d.hover_thrust_g / d.max_thrust_g, d.max_thrust_g / 1000));
+    row("thrust at hover",
+        fmt::format("{:.1f} kg, {:.0f} % of the {:.1f} kg full-throttle thrust", d.hover_thrust_g / 1000,
+                    100 * d.hover_thrust_g / d.max_thrust_g, d.max_thrust_g / 1000));
   } else {
     row("thrust at hover", fmt::format("{:.1f} kg (full-throttle thrust not known)", d.hover_thrust_g / 1000));
   }
@@ -346,20 +353,22 @@ std::string coupled_summary(const CoupledReport& r) {
   for (const auto& n : d.price_notes) s += fmt::format("  {:<24}  {}\n", "", n);
   const WaterFigures water = water_figures(p);
   s += "\nThe flight path (thesis Table 4.5)\n";
-  row("devices per drone", fmt::format("{}{}", pe.devices, r.spec.devices == 0 ? " (largest that keeps the buffer)" : ""));
+  row("devices per drone",
+      fmt::format("{}{}", pe.devices, r.spec.devices == 0 ? " (largest that keeps the buffer)" : ""));
   std::string tank = fmt::format("{:.2f} L per fill (the tank", pe.water_l);
   if (r.spec.max_water_per_device_l > 0) tank += fmt::format("; largest {:.2f} L", r.spec.max_water_per_device_l);
-  tank += fmt::format("; one fill must hold {:.3f} L)", one_fill_water_l(*r.field, r.path.water_l_per_m2,
-                                                                          r.spec.max_water_per_device_l));
+  tank += fmt::format("; one fill must hold {:.3f} L)",
+                      one_fill_water_l(*r.field, r.path.water_l_per_m2, r.spec.max_water_per_device_l));
   row("water per device", tank);
   row("", fmt::format("{:.2f} L a day at most, {:.2f} L over the {} days", water.per_device_day_l,
                       water.per_device_period_l, r.path.cleaning_period_days));
-  row("water for the field", fmt::format("{:.1f} L over the period (0.03 L/m^2 x {:.0f} m^2)", p.water_total_l,
-                                         r.field->total_area_m2()));
+  row("water for the field",
+      fmt::format("{:.1f} L over the period (0.03 L/m^2 x {:.0f} m^2)", p.water_total_l, r.field->total_area_m2()));
   if (p.multi_fill_heliostats > 0) {
-    row("fills", fmt::format("{} heliostats need more than one tank (up to {}): {} fills in all, {} mid-mirror trips to "
-                             "water and back",
-                             p.multi_fill_heliostats, p.max_fills, p.fills, p.fill_trips));
+    row("fills",
+        fmt::format("{} heliostats need more than one tank (up to {}): {} fills in all, {} mid-mirror trips to "
+                    "water and back",
+                    p.multi_fill_heliostats, p.max_fills, p.fills, p.fill_trips));
   } else {
     row("fills", fmt::format("one per heliostat ({})", p.fills));
   }
@@ -374,30 +383,30 @@ std::string coupled_summary(const CoupledReport& r) {
     // flight time before rounding), and the charging run's count on its busiest drone-day
     // (charges + the overnight one).
     const double per_cycle_min = pe.cycles > 0 ? pe.airborne_per_day_s / 60 / pe.cycles : 0;
-    std::string plan = fmt::format("planned {}: {:.1f} min a day in {} flights of {:.1f} min (+ {:.0f} min margin = "
-                                   "{:.1f} min, the design flight time {:.0f} min to {:g} min)",
-                                   pe.cycles, pe.airborne_per_day_s / 60, pe.cycles, per_cycle_min,
-                                   r.spec.takeoff_margin_min, per_cycle_min + r.spec.takeoff_margin_min,
-                                   pe.design_flight_time_min, r.spec.flight_time_step_min);
+    std::string plan = fmt::format(
+        "planned {}: {:.1f} min a day in {} flights of {:.1f} min (+ {:.0f} min margin = "
+        "{:.1f} min, the design flight time {:.0f} min to {:g} min)",
+        pe.cycles, pe.airborne_per_day_s / 60, pe.cycles, per_cycle_min, r.spec.takeoff_margin_min,
+        per_cycle_min + r.spec.takeoff_margin_min, pe.design_flight_time_min, r.spec.flight_time_step_min);
     if (p.cycles > pe.cycles) {
       plan += "; the charging run charges more often: before any relocation it could not finish and fly back from";
     }
     row("cycles per day", fmt::format("{} on the charging run's busiest drone-day; {}", p.cycles, plan));
   }
-  row("drones", fmt::format("{} ({} days of {:g} h: the fewest, from [path] drones up, whose longest sector fits{})", pe.drones,
-                            r.path.cleaning_period_days, r.path.working_hours_per_day,
+  row("drones", fmt::format("{} ({} days of {:g} h: the fewest, from [path] drones up, whose longest sector fits{})",
+                            pe.drones, r.path.cleaning_period_days, r.path.working_hours_per_day,
                             p.fits_period ? "" : "; this run does NOT fit"));
   if (p.drones.size() > 1) {
-    row("per drone", fmt::format("{} longest, {} shortest ({:.1f} % apart), {} to {} heliostats each", hms_text(p.total_s),
-                                 hms_text(p.shortest_drone_s), 100 * (p.total_s / p.shortest_drone_s - 1),
-                                 std::min_element(p.drones.begin(), p.drones.end(),
-                                                  [](const DroneSummary& a, const DroneSummary& b) {
-                                                    return a.mirrors < b.mirrors;
-                                                  })->mirrors,
-                                 std::max_element(p.drones.begin(), p.drones.end(),
-                                                  [](const DroneSummary& a, const DroneSummary& b) {
-                                                    return a.mirrors < b.mirrors;
-                                                  })->mirrors));
+    row("per drone",
+        fmt::format(
+            "{} longest, {} shortest ({:.1f} % apart), {} to {} heliostats each", hms_text(p.total_s),
+            hms_text(p.shortest_drone_s), 100 * (p.total_s / p.shortest_drone_s - 1),
+            std::min_element(p.drones.begin(), p.drones.end(),
+                             [](const DroneSummary& a, const DroneSummary& b) { return a.mirrors < b.mirrors; })
+                ->mirrors,
+            std::max_element(p.drones.begin(), p.drones.end(), [](const DroneSummary& a, const DroneSummary& b) {
+              return a.mirrors < b.mirrors;
+            })->mirrors));
   }
   row("stations", fmt::format("{} ({}; {} charger(s) each)", p.stations.size(),
                               p.stations.size() > 1 ? "the central one and sites inside the field" : "the central one",
@@ -406,29 +415,33 @@ std::string coupled_summary(const CoupledReport& r) {
                                  "the farthest heliostat is {:.0f} m from its station",
                                  p.longest_task_s, pe.design_flight_time_min * 60, p.farthest_station_m));
   const int stations_priced = std::max(0, static_cast<int>(p.stations.size()) - 1);
-  row("fleet cost", fmt::format("{:.0f} USD = {} drone(s) x {:.0f} USD + {} device(s) x {:.0f} USD{}", pe.fleet_cost_usd,
-                                pe.drones, d.price_usd, pe.drones * pe.devices, r.spec.prices.device_usd,
-                                stations_priced > 0 ? fmt::format(" + {} station(s) x {:.0f} USD", stations_priced,
-                                                                  r.spec.prices.station_usd)
-                                                    : std::string()));
+  row("fleet cost",
+      fmt::format("{:.0f} USD = {} drone(s) x {:.0f} USD + {} device(s) x {:.0f} USD{}", pe.fleet_cost_usd, pe.drones,
+                  d.price_usd, pe.drones * pe.devices, r.spec.prices.device_usd,
+                  stations_priced > 0
+                      ? fmt::format(" + {} station(s) x {:.0f} USD", stations_priced, r.spec.prices.station_usd)
+                      : std::string()));
   if (r.joint) {
     const auto& j = *r.joint;
-    s += fmt::format("\nThe joint optimum ({}; drone per point: {})\n", to_string(j.objective), to_string(j.drone_objective));
+    s += fmt::format("\nThe joint optimum ({}; drone per point: {})\n", to_string(j.objective),
+                     to_string(j.drone_objective));
     if (j.best) {
       const auto& b = *j.best;
       const auto& bd = *b.drone;
-      row("devices, drones", fmt::format("{} devices per drone, {} drone(s), {} station(s)", b.devices, b.drones,
-                                         b.stations));
+      row("devices, drones",
+          fmt::format("{} devices per drone, {} drone(s), {} station(s)", b.devices, b.drones, b.stations));
       row("water, cycles", fmt::format("{:.3f} L per fill, {} cycles a day", b.water_l, b.cycles));
       row("drone", bd.label);
       row("battery", fmt::format("{:.0f} mAh, hover {:.1f} min (needs {:.1f}), AUW {:.0f} g", bd.capacity_mAh,
                                  bd.flight_time_min, b.design_flight_time_min, bd.auw_g));
       row("field time", fmt::format("{}{}", hms_text(b.field_time_s),
-                                    b.run.drones.size() > 1 ? fmt::format(" (the least busy drone {})",
-                                                                          hms_text(b.run.shortest_drone_s))
-                                                            : std::string()));
+                                    b.run.drones.size() > 1
+                                        ? fmt::format(" (the least busy drone {})", hms_text(b.run.shortest_drone_s))
+                                        : std::string()));
       row("fleet cost", fmt::format("{:.0f} USD (drone {:.0f} USD)", b.fleet_cost_usd, bd.price_usd));
-      const char* unit = j.objective == JointObjective::kMinFleetCost ? "USD" : j.objective == JointObjective::kMinFieldTime ? "s" : "min";
+      const char* unit = j.objective == JointObjective::kMinFleetCost   ? "USD"
+                         : j.objective == JointObjective::kMinFieldTime ? "s"
+                                                                        : "min";
       row("objective", fmt::format("{:.6g} {} (the loop's design: {:.6g} {})", j.value, unit, j.loop_value, unit));
     } else {
       row("result", "no feasible point");
@@ -546,27 +559,29 @@ void write_hover_plot(const CoupledReport& r, OutputFiles& out, const std::strin
     data += fmt::format("# {}\n", c.label);
     for (const auto& [m, t] : c.auw_kg_time_min) data += fmt::format("{:.5f} {:.5f}\n", m, t);
     data += "\n\n";
-    plot += fmt::format("{}{} index {} with lines lw {} title {}", plot.empty() ? "" : ", \\\n     ",
-                        quoted(stem + ".dat"), index++, c.chosen ? 3.5 : 1.8,
-                        quoted(c.label + (c.chosen ? " (chosen)" : "")));
+    plot +=
+        fmt::format("{}{} index {} with lines lw {} title {}", plot.empty() ? "" : ", \\\n     ", quoted(stem + ".dat"),
+                    index++, c.chosen ? 3.5 : 1.8, quoted(c.label + (c.chosen ? " (chosen)" : "")));
   }
   data += fmt::format("# design\n{:.5f} {:.5f}\n", d.auw_g / 1000, d.flight_time_min);
   const double F = r.loop.design.design_flight_time_min;
   plot += fmt::format(", \\\n     {} with lines dt 2 lw 1.5 lc rgb '#555555' title {}", F,
                       quoted(fmt::format("design flight time {:.0f} min", F)));
-  plot += fmt::format(", \\\n     {} index {} with points pt 7 ps 1.6 lc rgb '#c62828' title {}",
-                      quoted(stem + ".dat"), index,
+  plot += fmt::format(", \\\n     {} index {} with points pt 7 ps 1.6 lc rgb '#c62828' title {}", quoted(stem + ".dat"),
+                      index,
                       quoted(fmt::format("design: {:.0f} mAh, {:.1f} kg, {:.1f} min", d.capacity_mAh, d.auw_g / 1000,
                                          d.flight_time_min)));
   std::string gp;
   gp += "# Hover time against all-up mass (thesis Figures 3.14 and 4.2), written by heliodrone.\n";
   gp += fmt::format("set terminal svg size 900,640 dynamic enhanced font 'Helvetica,14' background rgb 'white'\n");
   gp += fmt::format("set output {}\n", quoted(stem + ".svg"));
-  gp += title_command("Hover time against all-up mass",
-                      fmt::format("{} rotors, {}, {} {}S, payload {:.1f} kg", d.rotors, d.motor, d.battery, d.cells,
-                                  d.payload_g / 1000));
+  gp +=
+      title_command("Hover time against all-up mass", fmt::format("{} rotors, {}, {} {}S, payload {:.1f} kg", d.rotors,
+                                                                  d.motor, d.battery, d.cells, d.payload_g / 1000));
   gp += "set xlabel 'all-up mass [kg]'\nset ylabel 'hover flight time [min]'\n";
-  gp += "set grid lc rgb '#dddddd'\nset key inside right bottom box opaque spacing 1.2\nset border 3\nset tics nomirror\n";
+  gp +=
+      "set grid lc rgb '#dddddd'\nset key inside right bottom box opaque spacing 1.2\nset border 3\nset tics "
+      "nomirror\n";
   gp += "set yrange [0:*]\n";
   gp += "plot " + plot + "\n";
   plot_with_gnuplot(out, dir, stem, data, gp);
@@ -588,10 +603,9 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
   }
   data += "\n\n";
   int index = 1;
-  std::string plot = fmt::format("{} index 0 using 1:2:3 with points pt 5 ps {} lc rgb variable title {}", file,
-                                 summary ? 0.3 : 0.45,
-                                 quoted(sectors ? fmt::format("heliostats, coloured by drone ({} sectors)", drones)
-                                                : std::string("heliostat")));
+  std::string plot = fmt::format(
+      "{} index 0 using 1:2:3 with points pt 5 ps {} lc rgb variable title {}", file, summary ? 0.3 : 0.45,
+      quoted(sectors ? fmt::format("heliostats, coloured by drone ({} sectors)", drones) : std::string("heliostat")));
   if (summary) {
     // Landings per cell, as circles of area in proportion (one drawing, not 10^5 legs).
     const VisitDensity v = visit_density(field, run);
@@ -599,17 +613,19 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
     for (int j = 0; j < v.ny; ++j) {
       for (int i = 0; i < v.nx; ++i) {
         const int c = v.landings[static_cast<std::size_t>(j) * v.nx + i];
-        if (c > 0) block += fmt::format("{:.3f} {:.3f} {:.3f}\n", v.cell_x(i), v.cell_y(j),
-                                        0.5 * v.cell_m * std::sqrt(static_cast<double>(c) / std::max(v.most, 1)));
+        if (c > 0)
+          block += fmt::format("{:.3f} {:.3f} {:.3f}\n", v.cell_x(i), v.cell_y(j),
+                               0.5 * v.cell_m * std::sqrt(static_cast<double>(c) / std::max(v.most, 1)));
       }
     }
     if (!block.empty()) {
       data += fmt::format("# landings per {:.0f} m cell: x y radius (area in proportion; most {})\n", v.cell_m, v.most);
       data += block + "\n\n";
-      plot += fmt::format(", \\\n     {} index {} with circles fs transparent solid 0.35 noborder lc rgb '#263238' "
-                          "title {}",
-                          file, index++,
-                          quoted(fmt::format("drone landings per {:.0f} m cell (circle area; most {})", v.cell_m, v.most)));
+      plot += fmt::format(
+          ", \\\n     {} index {} with circles fs transparent solid 0.35 noborder lc rgb '#263238' "
+          "title {}",
+          file, index++,
+          quoted(fmt::format("drone landings per {:.0f} m cell (circle area; most {})", v.cell_m, v.most)));
     }
   } else {
     for (const auto& st : kLegStyles) {
@@ -638,15 +654,17 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
     }
     data += "\n\n";
     plot += fmt::format(", \\\n     {} index {} with points pt 5 ps 1.6 lc rgb '#1976d2' title {}", file, index,
-                        quoted(fmt::format("stations inside the field ({}, {} charger(s) each)", run.stations.size() - 1,
-                                           run.chargers_per_station)));
-    plot += fmt::format(", \\\n     {} index {} using 1:2:3 with labels offset 1.2,0.6 font ',11' notitle", file, index);
+                        quoted(fmt::format("stations inside the field ({}, {} charger(s) each)",
+                                           run.stations.size() - 1, run.chargers_per_station)));
+    plot +=
+        fmt::format(", \\\n     {} index {} using 1:2:3 with labels offset 1.2,0.6 font ',11' notitle", file, index);
     ++index;
   }
   const bool tower_is_station = distance_m(field.tower, run.station) < 1e-6;
   if (!tower_is_station) {
     data += fmt::format("# tower\n{:.3f} {:.3f}\n", field.tower.x_m, field.tower.y_m);
-    plot += fmt::format(", \\\n     {} index {} with points pt 6 ps 2.6 lw 2 lc rgb '#ef6c00' title 'tower'", file, index);
+    plot +=
+        fmt::format(", \\\n     {} index {} with points pt 6 ps 2.6 lw 2 lc rgb '#ef6c00' title 'tower'", file, index);
   }
   const WaterFigures water = water_figures(run);
   std::string gp;
@@ -656,12 +674,15 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
   gp += title_command(
       fmt::format("{}: {} drone(s) over {} days, field time {}{}", plant_name(r), drones, r.path.cleaning_period_days,
                   hms_text(run.total_s), summary ? " (summary view)" : ""),
-      fmt::format("{} heliostats, {} devices a drone, {} station(s); water {:.2f} L per fill, at most {:.2f} L per device "
-                  "a day, {:.0f} L for the field; {} order",
-                  field.heliostats.size(), run.devices, run.stations.size(), water.per_fill_l, water.per_device_day_l,
-                  water.field_l, to_string(run.order)));
+      fmt::format(
+          "{} heliostats, {} devices a drone, {} station(s); water {:.2f} L per fill, at most {:.2f} L per device "
+          "a day, {:.0f} L for the field; {} order",
+          field.heliostats.size(), run.devices, run.stations.size(), water.per_fill_l, water.per_device_day_l,
+          water.field_l, to_string(run.order)));
   gp += "set xlabel 'x (east) [m]'\nset ylabel 'y (north) [m]'\nset size ratio -1\n";
-  gp += "set grid lc rgb '#eeeeee'\nset key outside right center box opaque spacing 1.3\nset offsets graph 0.03, graph 0.03, graph 0.03, graph 0.03\n";
+  gp +=
+      "set grid lc rgb '#eeeeee'\nset key outside right center box opaque spacing 1.3\nset offsets graph 0.03, graph "
+      "0.03, graph 0.03, graph 0.03\n";
   gp += "plot " + plot + "\n";
   plot_with_gnuplot(out, dir, stem, data, gp);
 }

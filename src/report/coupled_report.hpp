@@ -25,15 +25,15 @@ namespace heliodrone {
 class OutputFiles;
 
 struct CoupledReport {
-  std::string name;          // formulation name
-  std::string file;          // formulation file
-  std::string sizer;         // DroneSizer::describe()
+  std::string name;   // formulation name
+  std::string file;   // formulation file
+  std::string sizer;  // DroneSizer::describe()
   const Field* field = nullptr;
-  PathParams path;           // the final run's parameters
+  PathParams path;  // the final run's parameters
   CoupledSpec spec;
   LoopResult loop;
   std::optional<JointResult> joint;
-  PathResult final_run;      // the loop design's charging run, with its timeline
+  PathResult final_run;  // the loop design's charging run, with its timeline
   std::vector<HoverCurve> curves;
   DrawingDetail drawing = DrawingDetail::kAuto;  // field-path.svg: summary above a few thousand heliostats
 };

@@ -63,10 +63,11 @@ GnuplotPlot tornado(const sensitivity::SensitivityReport& r) {
   gp += fmt::format("set yrange [-0.7:{}]\n", static_cast<double>(rows.size()) - 0.3);
   gp += "set style fill solid 0.85 border -1\nset grid xtics lc rgb '#dddddd'\nset xzeroaxis lt -1\n";
   gp += "set key outside bottom center horizontal\nset lmargin 62\nset ytics scale 0\n";
-  gp += fmt::format("plot {} using ($2/2):0:(abs($2)/2):(0.32):yticlabels(1) with boxxyerror lc rgb '#1565c0' "
-                    "title 'parameter - step', \\\n     '' using ($3/2):0:(abs($3)/2):(0.32) with boxxyerror lc rgb "
-                    "'#c62828' title 'parameter + step'\n",
-                    gnuplot_quoted(plot.stem + ".dat"));
+  gp += fmt::format(
+      "plot {} using ($2/2):0:(abs($2)/2):(0.32):yticlabels(1) with boxxyerror lc rgb '#1565c0' "
+      "title 'parameter - step', \\\n     '' using ($3/2):0:(abs($3)/2):(0.32) with boxxyerror lc rgb "
+      "'#c62828' title 'parameter + step'\n",
+      gnuplot_quoted(plot.stem + ".dat"));
   plot.script = gp;
   return plot;
 }
@@ -102,7 +103,8 @@ GnuplotPlot range_plot(const sensitivity::SensitivityReport& r, const sensitivit
                     num(p.value));
   int mark = 0;
   for (const auto* e : {&p.range.low, &p.range.high}) {
-    if (e->reason != sensitivity::RangeEnd::Reason::kSwitch && e->reason != sensitivity::RangeEnd::Reason::kInfeasible) {
+    if (e->reason != sensitivity::RangeEnd::Reason::kSwitch &&
+        e->reason != sensitivity::RangeEnd::Reason::kInfeasible) {
       continue;
     }
     const double x = 0.5 * (e->value + e->beyond);

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "coupled_report.hpp"
 #include "../sensitivity/study.hpp"
+#include "coupled_report.hpp"
 
 namespace heliodrone {
 

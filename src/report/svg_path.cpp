@@ -51,11 +51,20 @@ std::string xml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -65,9 +74,12 @@ std::string xml(const std::string& s) {
 
 const char* to_string(DrawingDetail d) {
   switch (d) {
-    case DrawingDetail::kAuto: return "auto";
-    case DrawingDetail::kSummary: return "summary";
-    case DrawingDetail::kFull: return "full";
+    case DrawingDetail::kAuto:
+      return "auto";
+    case DrawingDetail::kSummary:
+      return "summary";
+    case DrawingDetail::kFull:
+      return "full";
   }
   return "auto";
 }
@@ -180,17 +192,16 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
       "charging {}{}, idle per set {:.0f} s, {:.1f} km flown</text>\n",
       hours(result.total_s), drones > 1 ? fmt::format("; the least busy {}", hours(result.shortest_drone_s)) : "",
       hours(result.airborne_s), hours(result.charging_s),
-      result.queue_s > 0 ? fmt::format(", waiting for a charger {}", hours(result.queue_s)) : "",
-      result.idle_per_set_s, result.distance_m / 1000);
+      result.queue_s > 0 ? fmt::format(", waiting for a charger {}", hours(result.queue_s)) : "", result.idle_per_set_s,
+      result.distance_m / 1000);
   s += fmt::format(
       "<text x=\"10\" y=\"64\" font-size=\"13\">water: {:.2f} L per fill (the tank), at most {:.2f} L per device per "
       "day and {:.2f} L per device over {} days, {:.0f} L for the field; {} fills{}</text>\n",
       water.per_fill_l, water.per_device_day_l, water.per_device_period_l, result.period_days, water.field_l,
       result.fills,
-      result.multi_fill_heliostats > 0
-          ? fmt::format(" ({} heliostats in more than one, up to {} each)", result.multi_fill_heliostats,
-                        result.max_fills)
-          : std::string(", one per heliostat"));
+      result.multi_fill_heliostats > 0 ? fmt::format(" ({} heliostats in more than one, up to {} each)",
+                                                     result.multi_fill_heliostats, result.max_fills)
+                                       : std::string(", one per heliostat"));
 
   // Heliostats as squares of their mirror size (at least one pixel), coloured by sector.
   s += "<g stroke=\"#546e7a\" stroke-width=\"0.3\">\n";
@@ -216,9 +227,10 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
         const int c = density.landings[static_cast<std::size_t>(j) * density.nx + i];
         if (c == 0) continue;
         const double x = X(density.x0_m + i * density.cell_m), y = Y(density.y0_m + (j + 1) * density.cell_m);
-        s += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill-opacity=\"{:.3f}\"/>\n",
-                         x, y, density.cell_m * scale, density.cell_m * scale,
-                         0.06 + 0.64 * std::sqrt(static_cast<double>(c) / density.most));
+        s += fmt::format(
+            "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill-opacity=\"{:.3f}\"/>\n", x, y,
+            density.cell_m * scale, density.cell_m * scale,
+            0.06 + 0.64 * std::sqrt(static_cast<double>(c) / density.most));
       }
     }
     s += "</g>\n";
@@ -235,8 +247,8 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
       ++drawn;
       const auto& st = style(e.leg);
       if (std::find(drawn_kinds.begin(), drawn_kinds.end(), e.leg) == drawn_kinds.end()) drawn_kinds.push_back(e.leg);
-      s += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\"{}/>\n", X(e.from.x_m),
-                       Y(e.from.y_m), X(e.to.x_m), Y(e.to.y_m), st.colour,
+      s += fmt::format("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"{}\"{}/>\n",
+                       X(e.from.x_m), Y(e.from.y_m), X(e.to.x_m), Y(e.to.y_m), st.colour,
                        *st.dash ? fmt::format(" stroke-dasharray=\"{}\"", st.dash) : std::string());
     }
     s += "</g>\n";
@@ -252,19 +264,22 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
   for (std::size_t k = 0; k < result.stations.size(); ++k) {
     const auto& st = result.stations[k];
     const double side = k == 0 ? 14 : 11;
-    s += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"{}\" stroke=\"white\"/>\n",
-                     X(st.x_m) - side / 2, Y(st.y_m) - side / 2, side, side, k == 0 ? "#0d47a1" : "#1976d2");
+    s += fmt::format(
+        "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"{}\" stroke=\"white\"/>\n",
+        X(st.x_m) - side / 2, Y(st.y_m) - side / 2, side, side, k == 0 ? "#0d47a1" : "#1976d2");
     const std::string label =
         k == 0 ? (result.scenario == Scenario::kCart ? std::string("depot") : std::string("central station"))
                : fmt::format("S{}", k + 1);
-    s += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"12\">{}</text>\n", X(st.x_m) + 9, Y(st.y_m) + 4, label);
+    s += fmt::format("<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"12\">{}</text>\n", X(st.x_m) + 9, Y(st.y_m) + 4,
+                     label);
   }
   // Scale bar of 1, 2 or 5 x 10^n metres, about a quarter of the drawing.
   const double quarter = (maxx - minx) / 4;
   const double decade = std::pow(10.0, std::floor(std::log10(quarter)));
   const double bar_m = quarter >= 5 * decade ? 5 * decade : quarter >= 2 * decade ? 2 * decade : decade;
-  s += fmt::format("<line x1=\"10\" y1=\"{0:.1f}\" x2=\"{1:.1f}\" y2=\"{0:.1f}\" stroke=\"black\" stroke-width=\"2\"/>\n",
-                   height - 12, 10 + bar_m * scale);
+  s += fmt::format(
+      "<line x1=\"10\" y1=\"{0:.1f}\" x2=\"{1:.1f}\" y2=\"{0:.1f}\" stroke=\"black\" stroke-width=\"2\"/>\n",
+      height - 12, 10 + bar_m * scale);
   s += fmt::format("<text x=\"10\" y=\"{:.1f}\" font-size=\"11\">{:g} m</text>\n", height - 16, bar_m);
 
   // Legend: what is drawn, and nothing else.
@@ -272,24 +287,27 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
   double ly = header_h + 10;
   std::string legend;
   auto line_item = [&](const char* colour, const char* dash, const std::string& label) {
-    legend += fmt::format("<line x1=\"{:.0f}\" y1=\"{:.0f}\" x2=\"{:.0f}\" y2=\"{:.0f}\" stroke=\"{}\" stroke-width=\"3\"{}/>\n",
-                          lx, ly, lx + 34, ly, colour, *dash ? fmt::format(" stroke-dasharray=\"{}\"", dash) : std::string());
+    legend += fmt::format(
+        "<line x1=\"{:.0f}\" y1=\"{:.0f}\" x2=\"{:.0f}\" y2=\"{:.0f}\" stroke=\"{}\" stroke-width=\"3\"{}/>\n", lx, ly,
+        lx + 34, ly, colour, *dash ? fmt::format(" stroke-dasharray=\"{}\"", dash) : std::string());
     legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"12\">{}</text>\n", lx + 42, ly + 4, xml(label));
     ly += 22;
   };
   auto box_item = [&](const char* colour, double opacity, const std::string& label) {
-    legend += fmt::format("<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"12\" height=\"12\" fill=\"{}\" fill-opacity=\"{:.2f}\" "
-                          "stroke=\"#546e7a\" stroke-width=\"0.5\"/>\n",
-                          lx + 11, ly - 6, colour, opacity);
+    legend += fmt::format(
+        "<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"12\" height=\"12\" fill=\"{}\" fill-opacity=\"{:.2f}\" "
+        "stroke=\"#546e7a\" stroke-width=\"0.5\"/>\n",
+        lx + 11, ly - 6, colour, opacity);
     legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"12\">{}</text>\n", lx + 42, ly + 4, xml(label));
     ly += 22;
   };
-  legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"13\" font-weight=\"bold\">Legend</text>\n", lx, ly + 4);
+  legend +=
+      fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"13\" font-weight=\"bold\">Legend</text>\n", lx, ly + 4);
   ly += 24;
   for (const auto& st : kStyles) {
     if (std::find(drawn_kinds.begin(), drawn_kinds.end(), st.kind) == drawn_kinds.end()) continue;
     // Water comes from the stations or from the cart, never both in one run: say which.
-    const char* label = st.kind != LegKind::kRefill ? st.label
+    const char* label = st.kind != LegKind::kRefill          ? st.label
                         : result.scenario == Scenario::kCart ? "water (to and from the cart)"
                                                              : "water (via a station)";
     line_item(st.colour, st.dash, label);
@@ -300,27 +318,32 @@ std::string path_svg(const Field& field, const PathResult& result, const PathSvg
     box_item("#cfd8dc", 1.0, "heliostat (mirror to scale)");
   }
   if (summary && density.most > 0) {
-    box_item("#263238", 0.7, fmt::format("drone landings per {:.0f} m cell (darkest {})", density.cell_m, density.most));
+    box_item("#263238", 0.7,
+             fmt::format("drone landings per {:.0f} m cell (darkest {})", density.cell_m, density.most));
   }
-  box_item("#0d47a1", 1.0, result.scenario == Scenario::kCart ? "depot (days start here)" : "central station (water, charging)");
+  box_item("#0d47a1", 1.0,
+           result.scenario == Scenario::kCart ? "depot (days start here)" : "central station (water, charging)");
   if (result.stations.size() > 1) {
-    box_item("#1976d2", 1.0, fmt::format("stations inside the field ({}, {} charger(s) each)", result.stations.size() - 1,
-                                         result.chargers_per_station));
+    box_item("#1976d2", 1.0,
+             fmt::format("stations inside the field ({}, {} charger(s) each)", result.stations.size() - 1,
+                         result.chargers_per_station));
   }
   if (carts) box_item("#ef6c00", 1.0, "cart where a device was refilled");
   if (summary) {
     ly += 6;
-    legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">summary of {} legs; the full drawing "
-                          "draws each</text>\n",
-                          lx, ly, total);
+    legend += fmt::format(
+        "<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">summary of {} legs; the full drawing "
+        "draws each</text>\n",
+        lx, ly, total);
     ly += 16;
   } else if (drawn < total) {
-    legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">first {} of {} legs drawn</text>\n", lx, ly, drawn,
-                          total);
+    legend += fmt::format("<text x=\"{:.0f}\" y=\"{:.0f}\" font-size=\"11\">first {} of {} legs drawn</text>\n", lx, ly,
+                          drawn, total);
     ly += 16;
   }
-  s += fmt::format("<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"#fafafa\" stroke=\"#bdbdbd\"/>\n",
-                   lx - 8, header_h + 4, legend_w - 16, ly - header_h);
+  s += fmt::format(
+      "<rect x=\"{:.0f}\" y=\"{:.0f}\" width=\"{:.0f}\" height=\"{:.0f}\" fill=\"#fafafa\" stroke=\"#bdbdbd\"/>\n",
+      lx - 8, header_h + 4, legend_w - 16, ly - header_h);
   s += legend;
   s += "</svg>\n";
   return s;
@@ -333,8 +356,8 @@ std::string timeline_csv(const Field& field, const PathResult& result) {
   s.reserve(result.timeline.size() * 100 + s.size());
   for (const auto& e : result.timeline) {
     const std::string helio = e.heliostat >= 0 ? field.heliostats[e.heliostat].id : std::string();
-    s += fmt::format("{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.t_s, e.duration_s, e.drone, e.day,
-                     e.set, to_string(e.kind), to_string(e.leg), e.device, helio, csv_number(e.from.x_m),
+    s += fmt::format("{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.t_s, e.duration_s, e.drone,
+                     e.day, e.set, to_string(e.kind), to_string(e.leg), e.device, helio, csv_number(e.from.x_m),
                      csv_number(e.from.y_m), csv_number(e.to.x_m), csv_number(e.to.y_m), csv_number(e.water_l),
                      csv_number(e.energy_j), csv_number(e.water_delta_l), e.fill, e.station);
   }

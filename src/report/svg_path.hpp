@@ -21,7 +21,7 @@
 namespace heliodrone {
 
 enum class DrawingDetail { kAuto, kSummary, kFull };
-const char* to_string(DrawingDetail d);  // "auto", "summary", "full"
+const char* to_string(DrawingDetail d);                           // "auto", "summary", "full"
 DrawingDetail drawing_detail_from_string(std::string_view text);  // throws kInvalidInput
 
 // kAuto draws the summary above this many heliostats.
@@ -52,9 +52,9 @@ struct WaterFigures {
 WaterFigures water_figures(const PathResult& result);
 
 struct PathSvgOptions {
-  double width_px = 1000;       // drawing width; the height follows the field's aspect
-  std::size_t max_legs = 50000; // the full view draws the first legs only beyond this (and says so)
-  int only_day = -1;            // draw one day's legs (-1: all)
+  double width_px = 1000;        // drawing width; the height follows the field's aspect
+  std::size_t max_legs = 50000;  // the full view draws the first legs only beyond this (and says so)
+  int only_day = -1;             // draw one day's legs (-1: all)
   DrawingDetail detail = DrawingDetail::kAuto;
 };
 

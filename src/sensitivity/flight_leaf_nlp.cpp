@@ -20,9 +20,10 @@ class FlightLeafParametricNlp::Owned final : public nlp::NlpProblem {
         const bnb::FlightLeafNlp::Scales* scales)
       : model_(std::move(model)), leaf_(std::move(leaf)), setup_(std::move(setup)) {
     leaf_.propulsion = model_.get();
-    nlp_ = scales ? std::make_unique<bnb::FlightLeafNlp>(leaf_, setup_, setup_.capacity_min_mAh, setup_.capacity_max_mAh,
-                                                         *scales)
-                  : std::make_unique<bnb::FlightLeafNlp>(leaf_, setup_, setup_.capacity_min_mAh, setup_.capacity_max_mAh);
+    nlp_ = scales
+               ? std::make_unique<bnb::FlightLeafNlp>(leaf_, setup_, setup_.capacity_min_mAh, setup_.capacity_max_mAh,
+                                                      *scales)
+               : std::make_unique<bnb::FlightLeafNlp>(leaf_, setup_, setup_.capacity_min_mAh, setup_.capacity_max_mAh);
   }
   const FlightLeaf& leaf() const { return leaf_; }
   const bnb::SolveSetup& setup() const { return setup_; }
@@ -154,7 +155,8 @@ std::optional<std::vector<double>> FlightLeafParametricNlp::exact_solution() con
   if (polished.x.size() != x.size()) return x;
   double f_cert = 0, f_pol = 0;
   std::vector<double> g(static_cast<std::size_t>(owned->num_constraints()));
-  if (!owned->objective(x, f_cert) || !owned->objective(polished.x, f_pol) || !owned->constraints(polished.x, g)) return x;
+  if (!owned->objective(x, f_cert) || !owned->objective(polished.x, f_pol) || !owned->constraints(polished.x, g))
+    return x;
   const double worst = g.empty() ? -1.0 : *std::max_element(g.begin(), g.end());
   if (worst > 1e-9 || f_pol > f_cert + 1e-12 * std::max(1.0, std::abs(f_cert))) return x;
   method_ += ", polished by NLopt SLSQP";

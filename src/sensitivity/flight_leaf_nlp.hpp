@@ -24,9 +24,9 @@
 #include <string>
 #include <vector>
 
-#include "leaf_nlp.hpp"
 #include "../bnb/leaf_nlp.hpp"
 #include "../bnb/problem.hpp"
+#include "leaf_nlp.hpp"
 
 namespace heliodrone::sensitivity {
 

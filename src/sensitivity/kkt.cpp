@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
 #include <Eigen/Dense>
 #include <Eigen/KLUSupport>
 #include <Eigen/Sparse>
 #include <Eigen/SparseQR>
-#include <fmt/format.h>
 
 namespace heliodrone::sensitivity {
 namespace {
@@ -175,16 +175,18 @@ std::string join(const std::vector<std::string>& parts) {
 
 const char* to_string(LinearSolver s) {
   switch (s) {
-    case LinearSolver::kAuto: return "auto";
-    case LinearSolver::kDense: return "dense LU (Eigen)";
-    case LinearSolver::kKlu: return "sparse LU (SuiteSparse KLU)";
+    case LinearSolver::kAuto:
+      return "auto";
+    case LinearSolver::kDense:
+      return "dense LU (Eigen)";
+    case LinearSolver::kKlu:
+      return "sparse LU (SuiteSparse KLU)";
   }
   return "?";
 }
 
-KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> x,
-                               std::span<const double> lambda_in, std::span<const double> z_lower,
-                               std::span<const double> z_upper, const KktOptions& o) {
+KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> x, std::span<const double> lambda_in,
+                               std::span<const double> z_lower, std::span<const double> z_upper, const KktOptions& o) {
   KktSensitivity out;
   Validity& v = out.validity;
   const std::vector<double> p0 = pp.parameter_values();
@@ -272,8 +274,9 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
     if (rel <= o.multiplier_tolerance || !sign_ok) v.strict_complementarity = false;
   }
   if (!v.strict_complementarity) {
-    why.push_back("an active constraint has a zero (or wrong-signed) multiplier: weakly active, the active set "
-                  "changes at this point");
+    why.push_back(
+        "an active constraint has a zero (or wrong-signed) multiplier: weakly active, the active set "
+        "changes at this point");
   }
 
   MatrixXd h, h_forward, h_backward;
@@ -284,8 +287,8 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
   }
   const int size = n + na;
   out.kkt_size = size;
-  const bool sparse = o.linear_solver == LinearSolver::kKlu ||
-                      (o.linear_solver == LinearSolver::kAuto && size > o.dense_up_to);
+  const bool sparse =
+      o.linear_solver == LinearSolver::kKlu || (o.linear_solver == LinearSolver::kAuto && size > o.dense_up_to);
   out.solver_used = sparse ? LinearSolver::kKlu : LinearSolver::kDense;
   const double h_scale = std::max(1.0, h.cwiseAbs().maxCoeff());
 
@@ -367,13 +370,15 @@ KktSensitivity kkt_sensitivity(const ParametricNlp& pp, std::span<const double> 
     }
   }
   if (!v.licq) {
-    why.push_back(na > n ? fmt::format("{} active constraints on {} variables: the active gradients are dependent "
-                                       "(LICQ fails; the multipliers are not unique)",
-                                       na, n)
-                         : "the active constraints' gradients are dependent (LICQ fails; the multipliers are not unique)");
+    why.push_back(na > n
+                      ? fmt::format("{} active constraints on {} variables: the active gradients are dependent "
+                                    "(LICQ fails; the multipliers are not unique)",
+                                    na, n)
+                      : "the active constraints' gradients are dependent (LICQ fails; the multipliers are not unique)");
   } else if (!v.second_order) {
-    why.push_back("the Hessian is not positive definite on the active constraints' null space (second-order "
-                  "sufficiency fails or is not established: not a strict local minimum)");
+    why.push_back(
+        "the Hessian is not positive definite on the active constraints' null space (second-order "
+        "sufficiency fails or is not established: not a strict local minimum)");
   }
 
   // Partial derivatives in p at the fixed x: f, grad_x L, c_A and q, by central differences

@@ -99,13 +99,13 @@ struct ActiveConstraint {
 };
 
 struct Validity {
-  bool evaluated = false;               // the NLP could be evaluated at x
+  bool evaluated = false;  // the NLP could be evaluated at x
   bool stationary = false, licq = false, strict_complementarity = false, second_order = false;
-  double stationarity_residual = 0;     // relative
-  double smallest_singular_value = 0;   // of A, relative (1 when A is empty)
-  double smallest_multiplier = 0;       // |mu| over the active set, relative (inf when empty)
-  double smallest_curvature = 0;        // of the reduced Hessian, relative (inf when the null space is empty)
-  std::string why;                      // "" when valid, else what failed, in words
+  double stationarity_residual = 0;    // relative
+  double smallest_singular_value = 0;  // of A, relative (1 when A is empty)
+  double smallest_multiplier = 0;      // |mu| over the active set, relative (inf when empty)
+  double smallest_curvature = 0;       // of the reduced Hessian, relative (inf when the null space is empty)
+  std::string why;                     // "" when valid, else what failed, in words
   bool valid() const { return evaluated && stationary && licq && strict_complementarity && second_order; }
 };
 
@@ -120,19 +120,19 @@ struct KktSensitivity {
   // within the difference steps). dx_dp, df_dp and dq_dp hold the central values either way.
   std::vector<std::string> parameter_note;
   // Filled when validity.valid(); row-major.
-  std::vector<double> dx_dp;         // n x parameters
-  std::vector<double> dmu_dp;        // |A| x parameters, in the order of `active`
-  std::vector<double> df_dp;         // d f*/dp by the envelope theorem (partial of L in p)
-  std::vector<double> df_dp_chain;   // df/dp + grad f . dx/dp: the same number, a check
-  std::vector<double> dq_dp;         // outputs x parameters: dq/dp + dq/dx dx/dp
-  std::vector<double> q;             // outputs at x*
+  std::vector<double> dx_dp;        // n x parameters
+  std::vector<double> dmu_dp;       // |A| x parameters, in the order of `active`
+  std::vector<double> df_dp;        // d f*/dp by the envelope theorem (partial of L in p)
+  std::vector<double> df_dp_chain;  // df/dp + grad f . dx/dp: the same number, a check
+  std::vector<double> dq_dp;        // outputs x parameters: dq/dp + dq/dx dx/dp
+  std::vector<double> q;            // outputs at x*
   // Always filled (for the multipliers' conversion and for tests): partial derivatives in p at x*.
-  std::vector<double> f_p;           // parameters
-  std::vector<double> c_p;           // |A| x parameters
+  std::vector<double> f_p;  // parameters
+  std::vector<double> c_p;  // |A| x parameters
   LinearSolver solver_used = LinearSolver::kDense;
   int kkt_size = 0;
   long kkt_nonzeros = 0;
-  std::string message;               // evaluation trouble, when any
+  std::string message;  // evaluation trouble, when any
 };
 
 // Sensitivity at x with the multipliers a solve returned (Ipopt's, or least-squares ones for a

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "kkt.hpp"
 #include "../bnb/problem.hpp"
 #include "../bnb/relaxation_nlp.hpp"
+#include "kkt.hpp"
 
 namespace heliodrone::sensitivity {
 
@@ -59,7 +59,6 @@ class StudyLeafNlp : public ParametricNlp {
 
 class LeafNlp final : public StudyLeafNlp {
  public:
-
   // `paths` are key paths whose values the problem's parameters hold (get_parameter); `steps`
   // their central-difference steps. Throws HeliodroneError (kInvalidInput) when the leaf's items
   // cannot fly together or a path names no parameter.

@@ -27,10 +27,14 @@ bnb::SolverOptions resolve_options(bnb::SolverOptions o) {
 
 const char* to_string(RangeEnd::Reason r) {
   switch (r) {
-    case RangeEnd::Reason::kSwitch: return "switch";
-    case RangeEnd::Reason::kInfeasible: return "infeasible";
-    case RangeEnd::Reason::kParameterLimit: return "parameter limit";
-    case RangeEnd::Reason::kSearchLimit: return "search limit";
+    case RangeEnd::Reason::kSwitch:
+      return "switch";
+    case RangeEnd::Reason::kInfeasible:
+      return "infeasible";
+    case RangeEnd::Reason::kParameterLimit:
+      return "parameter limit";
+    case RangeEnd::Reason::kSearchLimit:
+      return "search limit";
   }
   return "?";
 }
@@ -63,7 +67,8 @@ Probe Ranger::probe(const std::string& path, double value) {
   ++solves_;
   if (s.status == bnb::SolveStatus::kLimit) {
     throw HeliodroneError(Error{ErrorCode::kSolverFailure,
-                                "ranging " + path + ": the branch-and-bound stopped without an answer: " + s.message, {}});
+                                "ranging " + path + ": the branch-and-bound stopped without an answer: " + s.message,
+                                {}});
   }
   if (own.feasible && s.status == bnb::SolveStatus::kCutoff) {
     out.same = out.feasible = true;

@@ -46,8 +46,8 @@ struct RangeEnd {
     kSearchLimit,     // L0 still wins at the edge of the search window
   };
   Reason reason = Reason::kSearchLimit;
-  double value = 0;    // the farthest value found where the chosen design still wins
-  double beyond = 0;   // the nearest value found past it where it does not (NaN for the limits)
+  double value = 0;                         // the farthest value found where the chosen design still wins
+  double beyond = 0;                        // the nearest value found past it where it does not (NaN for the limits)
   std::optional<bnb::DesignRecord> design;  // the winner at `beyond` (kSwitch)
   double objective = 0;                     // its objective (NaN when none)
   // The chosen design's own optimum at `beyond`: NaN when it can no longer meet the constraints
@@ -70,16 +70,16 @@ struct RangingOptions {
   double relative_tolerance = 1e-6;  // of the parameter's scale
   double first_step = 0.01;          // of the scale
   double growth = 2;
-  double search_factor = 10;         // the window: p0 +- search_factor x scale (within the allowed range)
-  bnb::SolverOptions solver;         // for the re-solves (node NLP "none": exact bounds, as explain.hpp)
+  double search_factor = 10;  // the window: p0 +- search_factor x scale (within the allowed range)
+  bnb::SolverOptions solver;  // for the re-solves (node NLP "none": exact bounds, as explain.hpp)
 };
 
 // The optimum at one value of one parameter (the others at the problem's values).
 struct Probe {
-  bool valid = false;     // the value could be set (allowed and consistent)
-  bool same = false;      // the chosen leaf still wins
-  bool feasible = false;  // some design meets the constraints
-  double objective = 0;   // the winner's (NaN when none)
+  bool valid = false;           // the value could be set (allowed and consistent)
+  bool same = false;            // the chosen leaf still wins
+  bool feasible = false;        // some design meets the constraints
+  double objective = 0;         // the winner's (NaN when none)
   double chosen_objective = 0;  // the chosen leaf's own optimum there (NaN when it is infeasible)
   std::optional<bnb::DesignPoint> winner;
   std::optional<bnb::DesignRecord> design;  // the winner, described (when not the chosen leaf)

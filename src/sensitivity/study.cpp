@@ -50,9 +50,10 @@ std::string unstudiable(const bnb::Problem& problem, const std::string& path) {
   }
   const auto v = get_parameter(p, path);
   if (!v) {
-    return fmt::format("{} is not set in this problem (each battery family keeps its own value); set it in the "
-                       "formulation to study it",
-                       path);
+    return fmt::format(
+        "{} is not set in this problem (each battery family keeps its own value); set it in the "
+        "formulation to study it",
+        path);
   }
   if (!std::isfinite(*v)) return fmt::format("{} has no finite value in this problem", path);
   if (path == kAltitude || path == kTemperature) {
@@ -62,9 +63,10 @@ std::string unstudiable(const bnb::Problem& problem, const std::string& path) {
     DesignParameters q = p;
     if (!set_parameter(q, path, *v).empty() ||
         std::abs(q.physics.air_density_kg_m3 - p.physics.air_density_kg_m3) > 1e-5 * p.physics.air_density_kg_m3) {
-      return fmt::format("{}: the air density ({:.6g} kg/m^3) is set directly, not from the site's altitude and "
-                         "temperature; study physics.air_density_kg_m3 instead",
-                         path, p.physics.air_density_kg_m3);
+      return fmt::format(
+          "{}: the air density ({:.6g} kg/m^3) is set directly, not from the site's altitude and "
+          "temperature; study physics.air_density_kg_m3 instead",
+          path, p.physics.air_density_kg_m3);
     }
   }
   return "";
@@ -210,7 +212,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       if (opt.status == bnb::SolveStatus::kInfeasible) {
         throw HeliodroneError(Error{ErrorCode::kInfeasible, "no design meets the constraints: nothing to study", {}});
       }
-      throw HeliodroneError(Error{ErrorCode::kSolverFailure, "the optimiser stopped without a design: " + opt.message, {}});
+      throw HeliodroneError(
+          Error{ErrorCode::kSolverFailure, "the optimiser stopped without a design: " + opt.message, {}});
     }
     rep.design = *opt.design;
     rep.objective_value = opt.objective;
@@ -221,9 +224,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
     std::vector<std::string> all_paths = paths;
     for (const auto& d : constraint_table()) {
       if (!d.has_limit || !params.limits.on(d.id)) continue;
-      const bool covered = std::any_of(all_paths.begin(), all_paths.end(), [&](const std::string& p) {
-        return limit_of(p) == d.id;
-      });
+      const bool covered =
+          std::any_of(all_paths.begin(), all_paths.end(), [&](const std::string& p) { return limit_of(p) == d.id; });
       if (!covered) all_paths.push_back(limit_path(d.id));
     }
     const auto table = parameter_table(params);
@@ -235,9 +237,10 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
     // The thesis's closed-form leaf when the problem flies the thesis models and no studied
     // parameter can take it off them (avionics or payload electronics watts); else the leaf
     // that bnb/leaf_solve.hpp certifies (data, motor, lipo).
-    const bool closed_form = problem.closed_form() && std::none_of(all_paths.begin(), all_paths.end(), [](const auto& p) {
-      return p == "design.avionics_w" || p == "design.payload.electronics_w";
-    });
+    const bool closed_form =
+        problem.closed_form() && std::none_of(all_paths.begin(), all_paths.end(), [](const auto& p) {
+          return p == "design.avionics_w" || p == "design.payload.electronics_w";
+        });
     std::unique_ptr<StudyLeafNlp> leaf_nlp;
     if (closed_form) {
       leaf_nlp = std::make_unique<LeafNlp>(problem, leaf, all_paths, steps);
@@ -257,8 +260,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       std::vector<double> q(StudyLeafNlp::kNumOutputs), dq(StudyLeafNlp::kNumOutputs * x.size());
       const std::vector<double> p0 = leaf_nlp->parameter_values();
       if (!leaf_nlp->outputs(p0, x, q, dq)) {
-        throw HeliodroneError(
-            Error{ErrorCode::kInternal, "the optimal design's continuous problem cannot be evaluated at its optimum", {}});
+        throw HeliodroneError(Error{
+            ErrorCode::kInternal, "the optimal design's continuous problem cannot be evaluated at its optimum", {}});
       }
       rep.continuous_objective = q[StudyLeafNlp::kObjective];
     }
@@ -297,9 +300,10 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       rep.multipliers_from = options.nlp == "ipopt" ? "ipopt" : "nlopt (least squares on the active set)";
     } else {
       rep.multipliers_from = "least squares on the active set at the exact solution";
-      rep.notes.push_back(fmt::format("the {} solve of the continuous problem did not return the exact optimum ({}): "
-                                      "multipliers by least squares at the exact solution",
-                                      options.nlp, r.message));
+      rep.notes.push_back(
+          fmt::format("the {} solve of the continuous problem did not return the exact optimum ({}): "
+                      "multipliers by least squares at the exact solution",
+                      options.nlp, r.message));
     }
     const KktSensitivity kkt = kkt_sensitivity(*leaf_nlp, x, lambda, zl, zu, options.kkt);
     rep.validity = kkt.validity;
@@ -346,7 +350,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       } else {
         int k_active = -1;
         for (std::size_t k = 0; k < kkt.active.size(); ++k) {
-          if (kkt.active[k].kind == ActiveConstraint::kRow && kkt.active[k].index == nlp_row) k_active = static_cast<int>(k);
+          if (kkt.active[k].kind == ActiveConstraint::kRow && kkt.active[k].index == nlp_row)
+            k_active = static_cast<int>(k);
         }
         cs.active_continuous = k_active >= 0;
         const int k_limit = index_of_limit(*c);
@@ -373,9 +378,10 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
             cs.design_if_off = *s.design;
             // The flight time's limit has two keys: switch it off in the one the formulation used.
             const std::string& field = params.limits.setting(*c).where.field;
-            cs.off_override = *c == Constraint::kMinFlightTime && field.find("required_flight_time_min") != std::string::npos
-                                  ? "design.required_flight_time_min=false"
-                                  : "design.constraints." + std::string(constraint_def(*c).key) + "=false";
+            cs.off_override =
+                *c == Constraint::kMinFlightTime && field.find("required_flight_time_min") != std::string::npos
+                    ? "design.required_flight_time_min=false"
+                    : "design.constraints." + std::string(constraint_def(*c).key) + "=false";
           }
         }
       }
@@ -405,10 +411,11 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
       }
       const auto& lo = ps.range.low;
       const auto& hi = ps.range.high;
-      const bool at_switch = options.ranges && ((lo.value == ps.value && (lo.reason == RangeEnd::Reason::kSwitch ||
-                                                       lo.reason == RangeEnd::Reason::kInfeasible)) ||
-                             (hi.value == ps.value && (hi.reason == RangeEnd::Reason::kSwitch ||
-                                                       hi.reason == RangeEnd::Reason::kInfeasible)));
+      const bool at_switch =
+          options.ranges && ((lo.value == ps.value &&
+                              (lo.reason == RangeEnd::Reason::kSwitch || lo.reason == RangeEnd::Reason::kInfeasible)) ||
+                             (hi.value == ps.value &&
+                              (hi.reason == RangeEnd::Reason::kSwitch || hi.reason == RangeEnd::Reason::kInfeasible)));
       const std::string& kink = kkt.parameter_note.empty() ? std::string() : kkt.parameter_note[k];
       ps.valid = kkt.validity.valid() && kkt.parameter_ok[k] && !at_switch && kink.empty();
       if (!kkt.validity.valid()) {
@@ -430,7 +437,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
         ps.d_auw_g = dq(StudyLeafNlp::kAuw);
         ps.d_hover_power_w = dq(StudyLeafNlp::kHoverPower);
         // + 0.0: a parameter at 0 (sea level) gives -0.0, printed "-0".
-        ps.elasticity = rep.continuous_objective != 0 ? ps.d_objective * ps.value / rep.continuous_objective + 0.0 : nan;
+        ps.elasticity =
+            rep.continuous_objective != 0 ? ps.d_objective * ps.value / rep.continuous_objective + 0.0 : nan;
       }
 
       if (!options.ranges) {
@@ -459,7 +467,8 @@ Expected<SensitivityReport> run_study(const bnb::Problem& problem, const StudyOp
         const Probe pr = ranger.probe(path, v);
         objective = pr.objective;
         same = pr.same;
-        label = pr.same ? rep.design.label : (pr.design ? pr.design->label : std::string(pr.valid ? "none" : "not allowed"));
+        label = pr.same ? rep.design.label
+                        : (pr.design ? pr.design->label : std::string(pr.valid ? "none" : "not allowed"));
       };
       tornado_side(t.low_value, t.objective_low, t.design_low, t.low_same);
       tornado_side(t.high_value, t.objective_high, t.design_high, t.high_same);
@@ -602,27 +611,32 @@ std::string SensitivityReport::to_table() const {
                    heliodrone::to_string(objective), objective_value, unit);
   o += fmt::format("  design         {}, {:.0f} mAh\n", design.label, design.capacity_mAh);
   o += fmt::format("  continuous     {:.1f} mAh, objective {:.6g} {}; binding: {}\n", continuous_capacity_mAh,
-                   continuous_objective, unit, active_set.empty() ? "none" : fmt::format("{}", fmt::join(active_set, ", ")));
-  o += fmt::format("  validity       {} (LICQ {}, strict complementarity {}, second order {}); multipliers: {}; KKT {} "
-                   "x {} by {}\n",
-                   validity.valid() ? "regular point" : "DEGENERATE: " + validity.why, validity.licq ? "yes" : "no",
-                   validity.strict_complementarity ? "yes" : "no", validity.second_order ? "yes" : "no",
-                   multipliers_from, kkt_size, kkt_size, linear_solver);
+                   continuous_objective, unit,
+                   active_set.empty() ? "none" : fmt::format("{}", fmt::join(active_set, ", ")));
+  o += fmt::format(
+      "  validity       {} (LICQ {}, strict complementarity {}, second order {}); multipliers: {}; KKT {} "
+      "x {} by {}\n",
+      validity.valid() ? "regular point" : "DEGENERATE: " + validity.why, validity.licq ? "yes" : "no",
+      validity.strict_complementarity ? "yes" : "no", validity.second_order ? "yes" : "no", multipliers_from, kkt_size,
+      kkt_size, linear_solver);
   o += fmt::format("  constraints    (multiplier: d objective / d limit, {} per unit of the limit)\n", unit);
   for (const auto& c : constraints) {
     std::string mult = c.multiplier ? fmt::format("{:>11.4g}", *c.multiplier) : fmt::format("{:>11}", "-");
     std::string off = c.objective_if_off ? fmt::format("{:.6g}", *c.objective_if_off) : c.if_off_status;
-    std::string off_design = c.design_if_off && c.design_if_off->label != design.label ? " (" + c.design_if_off->label + ")"
-                             : c.design_if_off ? " (same design)" : "";
+    std::string off_design = c.design_if_off && c.design_if_off->label != design.label
+                                 ? " (" + c.design_if_off->label + ")"
+                             : c.design_if_off ? " (same design)"
+                                               : "";
     o += fmt::format("    {:<22} {:>10.4g} {} {:<9.4g} {:<6} mult {}   off: {}{}\n", c.name, c.value, c.sense, c.limit,
                      c.active ? "active" : "", mult, off, off_design);
   }
   o += "  parameters     (d at the fixed choice; range where the choice holds)\n";
   for (const auto& p : parameters) {
     if (p.valid) {
-      o += fmt::format("    {:<40} {:>10.5g} {:<7} d_obj {:>10.4g}  d_cap {:>9.4g} mAh  d_auw {:>9.4g} g  elast {:>7.3f}\n",
-                       p.name, p.value, p.unit, p.d_objective, p.d_capacity_mAh, p.d_auw_g,
-                       std::round(p.elasticity * 1e3) / 1e3 + 0.0);  // no "-0.000"
+      o += fmt::format(
+          "    {:<40} {:>10.5g} {:<7} d_obj {:>10.4g}  d_cap {:>9.4g} mAh  d_auw {:>9.4g} g  elast {:>7.3f}\n", p.name,
+          p.value, p.unit, p.d_objective, p.d_capacity_mAh, p.d_auw_g,
+          std::round(p.elasticity * 1e3) / 1e3 + 0.0);  // no "-0.000"
     } else {
       o += fmt::format("    {:<40} {:>10.5g} {:<7} not differentiable here: {}\n", p.name, p.value, p.unit, p.why);
     }

@@ -42,11 +42,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "kkt.hpp"
-#include "ranging.hpp"
 #include "../bnb/problem.hpp"
 #include "../bnb/solver.hpp"
 #include "../core/expected.hpp"
+#include "kkt.hpp"
+#include "ranging.hpp"
 
 namespace heliodrone::sensitivity {
 
@@ -59,20 +59,20 @@ struct StudyOptions {
   // false: derivatives and multipliers only (no ranging, tornado or curves; derivatives are then
   // not checked for a switch of the choice at the parameter's value).
   bool ranges = true;
-  bool curves = false;                  // the optimal objective across each range (for plots)
+  bool curves = false;  // the optimal objective across each range (for plots)
   int curve_points = 41;
 };
 
 struct ConstraintSensitivity {
   std::string name, sense, unit;
   double value = 0, limit = 0, slack = 0;
-  bool active = false;             // at the design, within active_tolerance (as the design job)
-  bool has_limit = true;           // false: a switch (cell_voltage)
+  bool active = false;    // at the design, within active_tolerance (as the design job)
+  bool has_limit = true;  // false: a switch (cell_voltage)
   bool in_continuous_problem = false;
   bool active_continuous = false;  // binds the continuous optimum (the KKT active set)
   std::optional<double> multiplier;
-  std::string multiplier_note;     // when null, why
-  std::string if_off_status;       // of the re-solve with it off: optimal, infeasible
+  std::string multiplier_note;  // when null, why
+  std::string if_off_status;    // of the re-solve with it off: optimal, infeasible
   std::optional<double> objective_if_off;
   std::optional<bnb::DesignRecord> design_if_off;
   // The `--set` that switches it off in a formulation (filled in by the study; the job adds the
@@ -82,11 +82,11 @@ struct ConstraintSensitivity {
 };
 
 struct Tornado {
-  double step = 0;                          // the natural step (10 % of the value, or the unit's)
-  double low_value = 0, high_value = 0;     // where the re-solves were (clipped into the allowed range)
+  double step = 0;                               // the natural step (10 % of the value, or the unit's)
+  double low_value = 0, high_value = 0;          // where the re-solves were (clipped into the allowed range)
   double objective_low = 0, objective_high = 0;  // NaN: infeasible or not allowed
-  std::string design_low, design_high;      // winners' labels
-  bool low_same = false, high_same = false; // the chosen design still wins there
+  std::string design_low, design_high;           // winners' labels
+  bool low_same = false, high_same = false;      // the chosen design still wins there
 };
 
 struct CurvePoint {
@@ -99,9 +99,9 @@ struct CurvePoint {
 struct ParameterSensitivity {
   std::string name, unit, meaning;
   double value = 0;
-  double scale = 0;          // sets steps and tolerances
-  bool valid = false;        // derivatives are numbers
-  std::string why;           // when not valid
+  double scale = 0;    // sets steps and tolerances
+  bool valid = false;  // derivatives are numbers
+  std::string why;     // when not valid
   double d_objective = 0, d_capacity_mAh = 0, d_auw_g = 0, d_hover_power_w = 0, elasticity = 0;
   double d_objective_chain = 0;  // the objective's derivative by the chain rule (a check of the envelope's)
   ParameterRange range;
@@ -119,7 +119,7 @@ struct SensitivityReport {
   double capacity_step_mAh = 0;
   double continuous_capacity_mAh = 0, continuous_objective = 0;  // the continuous optimum at the same choice
   std::string continuous_method;  // how it was found (closed form, or the certified leaf solve)
-  std::string multipliers_from;  // "ipopt", "nlopt (least squares on the active set)", ...
+  std::string multipliers_from;   // "ipopt", "nlopt (least squares on the active set)", ...
   std::string nlp_message;
   Validity validity;
   std::vector<std::string> active_set;  // the continuous optimum's binding constraints and bounds

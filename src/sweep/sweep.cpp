@@ -124,7 +124,8 @@ std::vector<SweepRow> curve_of(const SweepProblem& p, const SweepCase& c, std::v
 }  // namespace
 
 Expected<SweepProblem> build_sweep(const Formulation& f, const Catalog* catalog) {
-  if (!f.sweep) return Error{ErrorCode::kInvalidInput, "the formulation has no [sweep] section", SourcePos{f.file, 0, 0, ""}};
+  if (!f.sweep)
+    return Error{ErrorCode::kInvalidInput, "the formulation has no [sweep] section", SourcePos{f.file, 0, 0, ""}};
   SweepProblem p;
   auto battery = resolve_battery_family(f.drone.battery, catalog);
   if (!battery) return battery.error();
@@ -176,8 +177,8 @@ SweepResult run_sweep(const SweepProblem& p) {
           if (row.flight_time_min > best) best = row.flight_time_min, best_cap = row.battery_mAh;
         }
         if (curve.empty()) {
-          result.notes.push_back(fmt::format("target {:g} min, propeller {}: unreachable, no capacity could be flown",
-                                             target, c.label));
+          result.notes.push_back(
+              fmt::format("target {:g} min, propeller {}: unreachable, no capacity could be flown", target, c.label));
         } else {
           result.notes.push_back(fmt::format(
               "target {:g} min, propeller {}: unreachable with {:g} to {:g} mAh (longest {:.1f} min at {:g} mAh)",

@@ -10,8 +10,8 @@
 namespace heliodrone {
 namespace {
 
-constexpr double kRho = 1.225;          // kg/m^3
-constexpr double kG = 9.81;             // m/s^2
+constexpr double kRho = 1.225;  // kg/m^3
+constexpr double kG = 9.81;     // m/s^2
 constexpr double kInchM = 0.0254;
 constexpr double kTestVoltsPerCell = 3.85;  // as KDE's tables
 constexpr double kThrottles[] = {25, 37.5, 50, 62.5, 75, 87.5, 100};
@@ -113,8 +113,8 @@ Catalog synthesize_catalog(const SynthOptions& o) {
     double max_thrust_g = 12.0 * design_d_in * design_d_in * rng.log_uniform(0.8, 1.3);
     double t_n = max_thrust_g * 1e-3 * kG;
     // Full-throttle speed of the design propeller (P/D 0.33), loaded at 80 % of Kv x V.
-    double n_rev_s = std::sqrt(t_n / (thrust_coefficient(0.33 * design_d_in, design_d_in) * kRho *
-                                      std::pow(design_d_in * kInchM, 4)));
+    double n_rev_s = std::sqrt(
+        t_n / (thrust_coefficient(0.33 * design_d_in, design_d_in) * kRho * std::pow(design_d_in * kInchM, 4)));
     double i_max = ideal_power_w(t_n, design_d_in) / (0.6 * 0.8) / v_test;
     Motor m;
     m.id = "syn-motor-" + pad(i);
@@ -149,8 +149,8 @@ Catalog synthesize_catalog(const SynthOptions& o) {
       double n_full = std::min(m.kv_rpm_per_v * v_test * 0.8, *p.max_rpm) / 60;
       double t_speed = ct * kRho * n_full * n_full * std::pow(d_m, 4);
       double p_cap = *m.max_current_a * v_test * 1.1;
-      double t_power = std::pow(p_cap * fom * efficiency(eta_peak, 1.0) *
-                                    std::sqrt(2 * kRho * disk_area_m2(p.diameter_in)), 2.0 / 3.0);
+      double t_power = std::pow(
+          p_cap * fom * efficiency(eta_peak, 1.0) * std::sqrt(2 * kRho * disk_area_m2(p.diameter_in)), 2.0 / 3.0);
       double t_max_n = std::min(t_speed, t_power);
       Combination k_combo;
       k_combo.id = fmt::format("{}_{}_{}s", m.id, p.id, cells);

@@ -17,13 +17,13 @@
 namespace heliodrone {
 
 struct SynthOptions {
-  int motors = 20;                     // motors generated
-  int propellers = 10;                 // propellers generated (diameters 10-36 in)
-  int propellers_per_motor = 3;        // each motor is tested with this many propellers nearest its size
-  std::uint64_t seed = 1;              // same seed, same catalogue
+  int motors = 20;                         // motors generated
+  int propellers = 10;                     // propellers generated (diameters 10-36 in)
+  int propellers_per_motor = 3;            // each motor is tested with this many propellers nearest its size
+  std::uint64_t seed = 1;                  // same seed, same catalogue
   std::vector<int> cell_counts = {6, 12};  // one battery family per cell count
-  int packs_per_family = 6;            // packs per cell count (distinct capacities)
-  int escs = 6;                        // ESCs (about half rated to 12S or more)
+  int packs_per_family = 6;                // packs per cell count (distinct capacities)
+  int escs = 6;                            // ESCs (about half rated to 12S or more)
 
   // Empty when valid, else what is wrong (e.g. "motors must be >= 1").
   std::string validate() const;

@@ -17,9 +17,7 @@ Expected<std::vector<PropellerSample>> read_apc_per3_static(const std::string& p
   if (!in) return Error{ErrorCode::kIo, fmt::format("cannot read {}", path), {path, 0, 0, ""}};
   std::string line;
   int line_no = 0;
-  auto bad = [&](const std::string& why) {
-    return Error{ErrorCode::kInvalidInput, why, {path, line_no, 0, ""}};
-  };
+  auto bad = [&](const std::string& why) { return Error{ErrorCode::kInvalidInput, why, {path, line_no, 0, ""}}; };
   if (!std::getline(in, line)) return bad("empty file");
   ++line_no;
   static const std::regex size_re(R"(^\s*(\d+(?:\.\d+)?)x(\d+(?:\.\d+)?)([A-Za-z-]*))");
@@ -69,7 +67,8 @@ Expected<std::vector<PropellerSample>> read_apc_per3_folder(const std::string& d
     const auto name = e.path().filename().string();
     if (name.rfind("PER3_", 0) == 0 && e.path().extension() == ".dat") files.push_back(e.path().string());
   }
-  if (ec) return Error{ErrorCode::kIo, fmt::format("cannot list {}: {}", directory, ec.message()), {directory, 0, 0, ""}};
+  if (ec)
+    return Error{ErrorCode::kIo, fmt::format("cannot list {}: {}", directory, ec.message()), {directory, 0, 0, ""}};
   std::sort(files.begin(), files.end());
   std::vector<PropellerSample> all;
   for (const auto& f : files) {

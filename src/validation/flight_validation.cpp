@@ -10,8 +10,8 @@
 
 #include "core/csv.hpp"
 #include "core/units.hpp"
-#include "physics/rotor.hpp"
 #include "model/flight_model.hpp"
+#include "physics/rotor.hpp"
 #include "propulsion/data_propulsion.hpp"
 #include "propulsion/motor_propulsion.hpp"
 
@@ -74,42 +74,68 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
   if (!fit) return fit.error();
   const double g = o.thesis.gravity_m_s2;
   const double rho = o.fit.bench_density_kg_m3;
-  FlightModelResult thesis{"thesis", "momentum theory M = 0.6, 0.9 share, 100 % of the capacity at nominal voltage", {}, 0, 0, 0};
+  FlightModelResult thesis{
+      "thesis", "momentum theory M = 0.6, 0.9 share, 100 % of the capacity at nominal voltage", {}, 0, 0, 0};
   FlightModelResult data{"data",
                          fmt::format("median of the catalogue's measured tables with a propeller within {:g} in, "
                                      "LiPo battery model, {:g} W avionics",
                                      o.diameter_window_in, o.avionics_w),
-                         {}, 0, 0, 0};
+                         {},
+                         0,
+                         0,
+                         0};
   FlightModelResult motor{"motor",
                           fmt::format("motor model of those tables' motors with the aircraft's propeller (pooled "
                                       "2-blade class), LiPo battery model, {:g} W avionics",
                                       o.avionics_w),
-                          {}, 0, 0, 0};
-  FlightModelResult data_fixed{"data-dod-default",
-                               fmt::format("the data model with the design default usable share {:g}", o.depth_of_discharge),
-                               {}, 0, 0, 0};
-  FlightModelResult motor_fixed{"motor-dod-default",
-                                fmt::format("the motor model with the design default usable share {:g}",
-                                            o.depth_of_discharge),
-                                {}, 0, 0, 0};
+                          {},
+                          0,
+                          0,
+                          0};
+  FlightModelResult data_fixed{
+      "data-dod-default",
+      fmt::format("the data model with the design default usable share {:g}", o.depth_of_discharge),
+      {},
+      0,
+      0,
+      0};
+  FlightModelResult motor_fixed{
+      "motor-dod-default",
+      fmt::format("the motor model with the design default usable share {:g}", o.depth_of_discharge),
+      {},
+      0,
+      0,
+      0};
   // The optimiser's own prediction (model/flight_model.hpp flight_point, what a design leaf
   // flies): the row's mass, one stand-in table (the median-power one) or motor model, the
   // optimiser's battery defaults with the row's packs as strings in parallel (the pack's
   // resistance Ns R_cell / Np is fixed for the row, so the leaf's time per Ah holds), nothing
   // fitted on these rows.
-  FlightModelResult opt_thesis{"optimiser-thesis", "the optimiser's leaf state under propulsion = \"thesis\", battery "
-                               "model = \"thesis\"", {}, 0, 0, 0};
-  FlightModelResult opt_data{"optimiser-data",
-                             fmt::format("the optimiser's leaf state under propulsion = \"data\" (the median-power "
-                                         "stand-in table), battery model = \"lipo\" (usable share {:g}), {:g} W avionics",
-                                         o.depth_of_discharge, o.avionics_w),
-                             {}, 0, 0, 0};
+  FlightModelResult opt_thesis{"optimiser-thesis",
+                               "the optimiser's leaf state under propulsion = \"thesis\", battery "
+                               "model = \"thesis\"",
+                               {},
+                               0,
+                               0,
+                               0};
+  FlightModelResult opt_data{
+      "optimiser-data",
+      fmt::format("the optimiser's leaf state under propulsion = \"data\" (the median-power "
+                  "stand-in table), battery model = \"lipo\" (usable share {:g}), {:g} W avionics",
+                  o.depth_of_discharge, o.avionics_w),
+      {},
+      0,
+      0,
+      0};
   FlightModelResult opt_motor{"optimiser-motor",
                               fmt::format("the optimiser's leaf state under propulsion = \"motor\" (the median-power "
                                           "stand-in motor), battery model = \"lipo\" (usable share {:g}), {:g} W "
                                           "avionics",
                                           o.depth_of_discharge, o.avionics_w),
-                              {}, 0, 0, 0};
+                              {},
+                              0,
+                              0,
+                              0};
   auto fly = [&](FlightModelResult& m, const FlightRow& row, const PropulsionModel& prop, bool thesis_models) {
     FlightLeaf leaf;
     leaf.props.mass_fixed_kg = units::g_to_kg(row.takeoff_mass_g);
@@ -137,7 +163,8 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
       return;
     }
     const double mins = pt.state.flight_time_s / 60.0;
-    m.rows.push_back({row.product, row.takeoff_mass_g, row.published_min, mins, mins / row.published_min - 1, pt.power_w});
+    m.rows.push_back(
+        {row.product, row.takeoff_mass_g, row.published_min, mins, mins / row.published_min - 1, pt.power_w});
   };
   struct RowPower {
     const FlightRow* row;
@@ -150,12 +177,13 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
     const double d_m = units::inch_to_m(row.diameter_in);
     const double capacity_ah = units::mah_to_ah(row.capacity_mAh_each) * row.batteries;
     auto add = [&](FlightModelResult& m, double mins, double power_w) {
-      m.rows.push_back({row.product, row.takeoff_mass_g, row.published_min, mins, mins / row.published_min - 1, power_w});
+      m.rows.push_back(
+          {row.product, row.takeoff_mass_g, row.published_min, mins, mins / row.published_min - 1, power_w});
     };
     // thesis
     {
-      const double p = row.rotors * hover_shaft_power_w(t_rotor, disk_area_m2(d_m), o.thesis) /
-                       o.thesis.motor_current_share;
+      const double p =
+          row.rotors * hover_shaft_power_w(t_rotor, disk_area_m2(d_m), o.thesis) / o.thesis.motor_current_share;
       const double minutes = 60.0 * capacity_ah * row.battery_voltage_v / p * o.thesis.depth_of_discharge;
       add(thesis, minutes, p);
       const MomentumPropulsion momentum(d_m, units::inch_to_m(row.pitch_in), row.battery_voltage_v, o.thesis);
@@ -209,17 +237,18 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
     const double p_motor = motor_power.empty() ? 0.0 : row.rotors * quantile(motor_power, 0.5) + o.avionics_w;
     for (const auto& [name, p] : {std::pair<std::string, double>{"data", p_data}, {"motor", p_motor}}) {
       if (p == 0.0) {
-        rep.notes.push_back(fmt::format("{}: {} line {}: no catalogue table of {:g} +- {:g} in hovers {:.0f} g per "
-                                        "rotor in its hover band",
-                                        name, row.product, row.line, row.diameter_in, o.diameter_window_in,
-                                        t_rotor * 1000 / g));
+        rep.notes.push_back(
+            fmt::format("{}: {} line {}: no catalogue table of {:g} +- {:g} in hovers {:.0f} g per "
+                        "rotor in its hover band",
+                        name, row.product, row.line, row.diameter_in, o.diameter_window_in, t_rotor * 1000 / g));
       }
     }
     powers.push_back({&row, p_data, p_motor});
     if (&row == &rows.front()) {
-      rep.notes.push_back(fmt::format("{} line {}: {} tables and {} motors of the catalogue stand in for the aircraft's "
-                                      "propulsion",
-                                      row.product, row.line, table_power.size(), motor_power.size()));
+      rep.notes.push_back(
+          fmt::format("{} line {}: {} tables and {} motors of the catalogue stand in for the aircraft's "
+                      "propulsion",
+                      row.product, row.line, table_power.size(), motor_power.size()));
     }
   }
   // Hover time of a row at a power with a usable share of the capacity.
@@ -241,7 +270,8 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
       if (w == 0.0) continue;
       auto t = minutes(*p.row, w, usable_for(*p.row));
       if (!t) return t.error();
-      m.rows.push_back({p.row->product, p.row->takeoff_mass_g, p.row->published_min, *t, *t / p.row->published_min - 1, w});
+      m.rows.push_back(
+          {p.row->product, p.row->takeoff_mass_g, p.row->published_min, *t, *t / p.row->published_min - 1, w});
     }
     return Status::success();
   };
@@ -273,9 +303,10 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
   for (bool use_data : {true, false}) {
     FlightModelResult& m = use_data ? data : motor;
     if (products.size() < 2) {
-      rep.notes.push_back(fmt::format("{}: one aircraft only, so the usable share cannot be fitted on another: the "
-                                      "default {:g} is used",
-                                      m.name, o.depth_of_discharge));
+      rep.notes.push_back(
+          fmt::format("{}: one aircraft only, so the usable share cannot be fitted on another: the "
+                      "default {:g} is used",
+                      m.name, o.depth_of_discharge));
       if (auto s = score(m, use_data, [&](const FlightRow&) { return o.depth_of_discharge; }); !s) return s.error();
       continue;
     }
@@ -283,9 +314,10 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
     for (const auto& p : products) {
       auto s = cross_share(use_data, p);
       share[p] = s ? *s : o.depth_of_discharge;
-      rep.assumptions.push_back(fmt::format("{}: usable share of the capacity for {} rows = {:.3f}, fitted on the other "
-                                            "aircraft's rows",
-                                            m.name, p, share[p]));
+      rep.assumptions.push_back(
+          fmt::format("{}: usable share of the capacity for {} rows = {:.3f}, fitted on the other "
+                      "aircraft's rows",
+                      m.name, p, share[p]));
     }
     if (auto s = score(m, use_data, [&](const FlightRow& r) { return share.at(r.product); }); !s) return s.error();
     FlightModelResult& fixed = use_data ? data_fixed : motor_fixed;
@@ -295,14 +327,15 @@ Expected<FlightValidationReport> validate_flights(const std::vector<FlightRow>& 
   rep.models = {thesis, data, motor, data_fixed, motor_fixed, opt_thesis, opt_data, opt_motor};
   for (std::size_t i = 0; i < rep.models.size(); ++i)
     if (rep.models[i].name == o.default_model) rep.default_model = i;
-  rep.assumptions.insert(rep.assumptions.begin(), {
-      fmt::format("packs in parallel, capacity = mAh each x batteries; LiPo OCV(SoC) table, {:g} mOhm per cell, "
-                  "usable depth of discharge {:g}, cut-off {:g} V per cell (physics/battery_model.hpp)",
-                  1000 * o.cell_resistance_ohm, o.depth_of_discharge, o.cutoff_cell_voltage_v),
-      fmt::format("avionics {:g} W at the battery (research-physics.md section 2: 10-25 W, unverified)", o.avionics_w),
-      "sea-level ISA (1.225 kg/m^3) for the aircraft and for the catalogue's benches; hover in calm air",
-      "the aircraft's motors are not in the file: the catalogue's motors tested with propellers of the same size "
-      "stand in for them"});
+  rep.assumptions.insert(
+      rep.assumptions.begin(),
+      {fmt::format("packs in parallel, capacity = mAh each x batteries; LiPo OCV(SoC) table, {:g} mOhm per cell, "
+                   "usable depth of discharge {:g}, cut-off {:g} V per cell (physics/battery_model.hpp)",
+                   1000 * o.cell_resistance_ohm, o.depth_of_discharge, o.cutoff_cell_voltage_v),
+       fmt::format("avionics {:g} W at the battery (research-physics.md section 2: 10-25 W, unverified)", o.avionics_w),
+       "sea-level ISA (1.225 kg/m^3) for the aircraft and for the catalogue's benches; hover in calm air",
+       "the aircraft's motors are not in the file: the catalogue's motors tested with propellers of the same size "
+       "stand in for them"});
   return rep;
 }
 

@@ -47,7 +47,7 @@ struct FlightPrediction {
   double takeoff_mass_g = 0;
   double published_min = 0;
   double predicted_min = 0;
-  double error = 0;  // predicted / published - 1
+  double error = 0;          // predicted / published - 1
   double hover_power_w = 0;  // at the battery, all rotors + avionics
 };
 
@@ -59,8 +59,8 @@ struct FlightModelResult {
 
 struct FlightValidationOptions {
   PhysicsConstants thesis;
-  double avionics_w = 20;            // research-physics.md: 10-25 W (unverified); 1 A at 6S (Shi et al.)
-  double depth_of_discharge = 0.8;   // battery_model.hpp defaults
+  double avionics_w = 20;           // research-physics.md: 10-25 W (unverified); 1 A at 6S (Shi et al.)
+  double depth_of_discharge = 0.8;  // battery_model.hpp defaults
   double cell_resistance_ohm = 0.003;
   double cutoff_cell_voltage_v = 3.3;
   double diameter_window_in = 1.5;

@@ -83,7 +83,8 @@ std::string size_band(double diameter_in) {
   return ">=28 in";
 }
 
-Expected<TableValidationReport> validate_tables(const Catalog& catalog, const std::vector<PropellerSample>& shaft_samples,
+Expected<TableValidationReport> validate_tables(const Catalog& catalog,
+                                                const std::vector<PropellerSample>& shaft_samples,
                                                 const TableValidationOptions& options) {
   TableValidationReport report;
   const double n_per_g = options.thesis.gravity_m_s2 / 1000.0;
@@ -114,7 +115,8 @@ Expected<TableValidationReport> validate_tables(const Catalog& catalog, const st
   for (const auto& t : tables) motors.push_back(t.motor->id);
   std::sort(motors.begin(), motors.end());
   motors.erase(std::unique(motors.begin(), motors.end()), motors.end());
-  const int total_fits = static_cast<int>(tables.size()) + (options.leave_motor_out ? static_cast<int>(motors.size()) : 0);
+  const int total_fits =
+      static_cast<int>(tables.size()) + (options.leave_motor_out ? static_cast<int>(motors.size()) : 0);
   int done = 0;
 
   // Leave-motor-out fits, one per motor.
@@ -148,7 +150,8 @@ Expected<TableValidationReport> validate_tables(const Catalog& catalog, const st
     for (std::size_t i : t.band) {
       const auto& q = c.points[i];
       const double thrust = q.thrust_g * n_per_g;
-      const double p = hover_shaft_power_w(thrust, disk_area_m2(d_m), options.thesis) / options.thesis.motor_current_share;
+      const double p =
+          hover_shaft_power_w(thrust, disk_area_m2(d_m), options.thesis) / options.thesis.motor_current_share;
       const double rpm = blade_element_hover(thrust, d_m, pitch_m, options.thesis).rpm;
       thesis.push_back(sample(p, q.power_w, rpm, q));
     }
@@ -191,7 +194,8 @@ Expected<TableValidationReport> validate_tables(const Catalog& catalog, const st
         ++skip_data;
         continue;
       }
-      data.push_back(sample(p->battery_power_w, q.power_w, p->rpm > 0 ? std::optional<double>(p->rpm) : std::nullopt, q));
+      data.push_back(
+          sample(p->battery_power_w, q.power_w, p->rpm > 0 ? std::optional<double>(p->rpm) : std::nullopt, q));
       scored_data = true;
     }
     n_data += scored_data;
@@ -223,14 +227,15 @@ Expected<TableValidationReport> validate_tables(const Catalog& catalog, const st
                                     "other tables (leave-one-combination-out)",
                                     motor, n_motor, skip_motor));
   if (options.leave_motor_out) {
-    report.models.push_back(summarise("motor-new-motor",
-                                      "the motor model with every table of the motor left out (a motor without a table)",
-                                      new_motor, n_new, skip_new));
+    report.models.push_back(
+        summarise("motor-new-motor", "the motor model with every table of the motor left out (a motor without a table)",
+                  new_motor, n_new, skip_new));
   }
   if (skip_data > 0) {
-    report.notes.push_back(fmt::format("data: {} hover-band points not predicted (a table left with fewer than two "
-                                       "points, or thrust beyond the remaining points without a motor model)",
-                                       skip_data));
+    report.notes.push_back(
+        fmt::format("data: {} hover-band points not predicted (a table left with fewer than two "
+                    "points, or thrust beyond the remaining points without a motor model)",
+                    skip_data));
   }
   return report;
 }

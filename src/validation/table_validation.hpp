@@ -40,8 +40,8 @@ struct ModelValidation {
   ErrorStats all;
   std::map<std::string, ErrorStats> by_maker;      // motor maker
   std::map<std::string, ErrorStats> by_size_band;  // "<16 in", "16-24 in", "24-28 in", ">=28 in"
-  int combinations = 0;  // tables with at least one scored point
-  int skipped_points = 0;  // hover-band points the model could not predict (said in notes)
+  int combinations = 0;                            // tables with at least one scored point
+  int skipped_points = 0;                          // hover-band points the model could not predict (said in notes)
 };
 
 struct TableValidationReport {
@@ -52,9 +52,9 @@ struct TableValidationReport {
 };
 
 struct TableValidationOptions {
-  PropulsionFitOptions fit;      // exclusions are set per fold; the rest is used as given
-  PhysicsConstants thesis;       // the thesis model's constants
-  bool leave_motor_out = true;   // also score motor-new-motor
+  PropulsionFitOptions fit;                           // exclusions are set per fold; the rest is used as given
+  PhysicsConstants thesis;                            // the thesis model's constants
+  bool leave_motor_out = true;                        // also score motor-new-motor
   std::function<void(int done, int total)> progress;  // called after each fit (may be empty)
 };
 
@@ -62,7 +62,8 @@ struct TableValidationOptions {
 std::string size_band(double diameter_in);
 
 // Fails when the catalogue has too few tables to fit the motor model.
-Expected<TableValidationReport> validate_tables(const Catalog& catalog, const std::vector<PropellerSample>& shaft_samples,
+Expected<TableValidationReport> validate_tables(const Catalog& catalog,
+                                                const std::vector<PropellerSample>& shaft_samples,
                                                 const TableValidationOptions& options);
 
 }  // namespace heliodrone

@@ -82,9 +82,11 @@ TEST(BatchCli, KilledAtRandomPointsAndResumedEveryCaseIsThereExactlyOnce) {
   // Each trial kills (SIGKILL) a batch of 2 workers when its ledger holds k records (k = 0: at
   // once, before it has read the study), then resumes it, possibly killing it again.
   const std::vector<std::vector<std::size_t>> trials = {
-      {0}, {std::uniform_int_distribution<std::size_t>(1, n / 3)(rng)},
+      {0},
+      {std::uniform_int_distribution<std::size_t>(1, n / 3)(rng)},
       {std::uniform_int_distribution<std::size_t>(n / 3, 2 * n / 3)(rng)},
-      {std::uniform_int_distribution<std::size_t>(2, n / 4)(rng), std::uniform_int_distribution<std::size_t>(n / 2, n - 3)(rng)}};
+      {std::uniform_int_distribution<std::size_t>(2, n / 4)(rng),
+       std::uniform_int_distribution<std::size_t>(n / 2, n - 3)(rng)}};
   int mid_run = 0;  // kills that landed before the batch finished (a late one just finds it done)
   for (const auto& kills : trials) {
     const fs::path dir = testing::fresh_dir("kill-" + std::to_string(kills.front()));
@@ -195,14 +197,15 @@ TEST(BatchCli, ShardsMergedEqualTheUnshardedRun) {
   std::string dirs;
   for (int i = 0; i < 3; ++i) {
     const fs::path out = dir / ("shard" + std::to_string(i));
-    const auto r = run_heliodrone(dir, "batch " + q(kCorpus / "one-by-one.toml") + " --shard " + std::to_string(i) +
-                                           "/3 --out " + q(out));
+    const auto r = run_heliodrone(
+        dir, "batch " + q(kCorpus / "one-by-one.toml") + " --shard " + std::to_string(i) + "/3 --out " + q(out));
     ASSERT_EQ(r.status, 0) << r.err;
     for (const auto& rec : records(out / "cases.jsonl")) EXPECT_EQ(rec["case"].get<int>() % 3, i);
     dirs += fmt::format(" {}", q(out));
   }
   // Not all shards: refused, naming the missing one.
-  auto partial = run_heliodrone(dir, "batch merge " + q(dir / "shard0") + " " + q(dir / "shard2") + " --out " + q(dir / "x"));
+  auto partial =
+      run_heliodrone(dir, "batch merge " + q(dir / "shard0") + " " + q(dir / "shard2") + " --out " + q(dir / "x"));
   EXPECT_EQ(partial.status, 2);
   EXPECT_NE(partial.err.find("shard 1/3 is missing"), std::string::npos) << partial.err;
   const auto r = run_heliodrone(dir, "batch merge" + dirs + " --out " + q(dir / "merged"));
@@ -243,8 +246,8 @@ TEST(BatchCli, AProgressLineOnATerminalAndNothingButErrorsOffIt) {
   EXPECT_EQ(off.err, "");
   if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) to give a terminal";
   // script(1) runs the program on a pseudo-terminal: stderr is a tty there.
-  const std::string cmd = "script -qec \"'" + std::string(HELIODRONE_BINARY) + "' batch " + q(kCorpus / "outcomes.toml") +
-                          " --out " + q(dir / "on") + "\" /dev/null > " + q(dir / "tty");
+  const std::string cmd = "script -qec \"'" + std::string(HELIODRONE_BINARY) + "' batch " +
+                          q(kCorpus / "outcomes.toml") + " --out " + q(dir / "on") + "\" /dev/null > " + q(dir / "tty");
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string tty = cli::testing::slurp(dir / "tty");
   EXPECT_NE(tty.find("\r  3/3 cases, "), std::string::npos) << tty;
@@ -258,7 +261,8 @@ TEST(BatchCli, ABadStudyIsRefusedBeforeAnyCaseWithItsPosition) {
   std::ofstream(dir / "cases.csv") << "design.payload.water_g,design.rotorz\n800,[4]\n";
   const std::vector<std::pair<std::string, std::string>> bad = {
       {head + "[[study.parameters]]\nkey = \"design.payload.waterg\"\nvalues = [1]\n", "bad.toml:4:7: "},
-      {head + "[[study.parameters]]\nkey = \"design.payload.water_g\"\nfrom = 10\nto = 5\nstep = 1\n", "bad.toml:6:6: "},
+      {head + "[[study.parameters]]\nkey = \"design.payload.water_g\"\nfrom = 10\nto = 5\nstep = 1\n",
+       "bad.toml:6:6: "},
       {head + "[study.doe]\nkind = \"latin-hypercube\"\nsamples = 4\nseed = 1\n[[study.parameters]]\n"
               "key = \"design.payload.water_g\"\ndistribution = \"gaussian\"\n",
        "bad.toml:9:16: "},

@@ -100,7 +100,8 @@ TEST(Batch, StructuralKeysRebuildOncePerDistinctSet) {
 
 TEST(Batch, AValueTheFormulationReaderRefusesIsRefusedAtItsPositionInTheStudy) {
   const fs::path dir = testing::fresh_dir("reader");
-  std::ofstream(dir / "s.toml") << "[study]\nformulation = \"" << (kSource / "formulations" / "thesis-40min.toml").string()
+  std::ofstream(dir / "s.toml") << "[study]\nformulation = \""
+                                << (kSource / "formulations" / "thesis-40min.toml").string()
                                 << "\"\n[[study.parameters]]\nkey = \"design.batteries.capacity_max_mAh\"\n"
                                    "values = [40000, 500]\n";
   auto s = load_study((dir / "s.toml").string());
@@ -143,7 +144,8 @@ TEST(Batch, InfeasibleAndImpossibleCasesAreRecordedAndTheBatchGoesOn) {
     EXPECT_TRUE(r->records[1]["design"].is_null());
     EXPECT_EQ(r->records[2]["status"], "error");
     EXPECT_NE(r->records[2]["message"].get<std::string>().find("below capacity_min_mAh"), std::string::npos);
-    EXPECT_EQ(r->summary.by_status, (std::map<std::string, std::size_t>{{"error", 1}, {"infeasible", 1}, {"optimal", 1}}));
+    EXPECT_EQ(r->summary.by_status,
+              (std::map<std::string, std::size_t>{{"error", 1}, {"infeasible", 1}, {"optimal", 1}}));
   }
 }
 
@@ -208,8 +210,9 @@ TEST(Ledger, AResumeCutsATornLastLineAndRunsOnlyWhatIsMissing) {
 }
 
 TEST(Ledger, TheCsvIsOneRowPerRecordWithAColumnPerLeaf) {
-  std::vector<json> rs = {json::parse(R"({"case":0,"inputs":{"a.b":[4,6]},"status":"infeasible","design":null,"seconds":1})"),
-                          json::parse(R"({"case":1,"inputs":{"a.b":[4]},"status":"optimal","design":{"motor":"m, \"x\""},"seconds":2})")};
+  std::vector<json> rs = {
+      json::parse(R"({"case":0,"inputs":{"a.b":[4,6]},"status":"infeasible","design":null,"seconds":1})"),
+      json::parse(R"({"case":1,"inputs":{"a.b":[4]},"status":"optimal","design":{"motor":"m, \"x\""},"seconds":2})")};
   EXPECT_EQ(records_csv(rs),
             "case,inputs.a.b,status,design.motor,seconds\n"
             "0,\"[4,6]\",infeasible,,1\n"

@@ -87,8 +87,10 @@ TEST(Study, ValuesAndRangesMakeAFullFactorialInFileOrder) {
   ASSERT_EQ(t.levels.size(), 5u);
   EXPECT_EQ(t.levels[2].value.get<double>(), 0.3);  // decimal, not 0.30000000000000004
   EXPECT_EQ(t.levels[4].value.get<double>(), 0.5);  // the end is reached
-  EXPECT_EQ(s->inputs(0).dump(), R"({"design.payload.water_g":800,"design.required_flight_time_min":0.1,"design.rotors":[4]})");
-  EXPECT_EQ(s->inputs(19).dump(), R"({"design.payload.water_g":1000,"design.required_flight_time_min":0.5,"design.rotors":[4,6]})");
+  EXPECT_EQ(s->inputs(0).dump(),
+            R"({"design.payload.water_g":800,"design.required_flight_time_min":0.1,"design.rotors":[4]})");
+  EXPECT_EQ(s->inputs(19).dump(),
+            R"({"design.payload.water_g":1000,"design.required_flight_time_min":0.5,"design.rotors":[4,6]})");
   EXPECT_EQ(s->keys[2].levels[1].toml, "[4,6]");
 }
 
@@ -113,7 +115,8 @@ TEST(Study, ALatinHypercubeSamplesEachDistributionWithinItsRange) {
   EXPECT_EQ(strata.size(), 8u);
   // Discrete levels are strata too: half the cases each.
   int four = 0;
-  for (std::size_t c = 0; c < s->size(); ++c) four += s->inputs(c)["design.rotors"] == nlohmann::ordered_json::array({4});
+  for (std::size_t c = 0; c < s->size(); ++c)
+    four += s->inputs(c)["design.rotors"] == nlohmann::ordered_json::array({4});
   EXPECT_EQ(four, 4);
 }
 
@@ -121,7 +124,8 @@ TEST(Study, ACaseListTakesOneColumnPerKeyPathAndLeavesEmptyCellsAlone) {
   auto s = load_study((kCorpus / "case-list.toml").string());
   ASSERT_TRUE(s) << s.error().to_string();
   ASSERT_EQ(s->size(), 4u);
-  EXPECT_EQ(s->inputs(0).dump(), R"({"design.payload.water_g":800,"design.constraints.thrust_to_weight":2.0,"design.rotors":[4]})");
+  EXPECT_EQ(s->inputs(0).dump(),
+            R"({"design.payload.water_g":800,"design.constraints.thrust_to_weight":2.0,"design.rotors":[4]})");
   EXPECT_EQ(s->inputs(1).dump(),
             R"({"design.payload.water_g":1000,"design.rotors":[4,6],"design.pairing.mode":"combinations"})");
   EXPECT_EQ(s->inputs(2)["design.constraints.thrust_to_weight"], false);
@@ -139,33 +143,40 @@ void expect_refused(const Expected<Study>& s, const std::string& where, const st
 }
 
 TEST(Study, BadStudiesAreRefusedWithTheirPosition) {
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.waterg\"\nvalues = [1]\n"), "study.toml:4:7:",
-                 "'design.payload.waterg' is not a formulation key");
+  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.waterg\"\nvalues = [1]\n"),
+                 "study.toml:4:7:", "'design.payload.waterg' is not a formulation key");
   expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nfrom = 10\nto = 5\nstep = 1\n"),
                  "study.toml:6:6:", "empty range");
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = []\n"), "study.toml:5:10:",
-                 "no values");
+  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = []\n"),
+                 "study.toml:5:10:", "no values");
   expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nfrom = 1\nto = 5\nstep = 0\n"),
                  "study.toml:7:8:", "out of range");
   const std::string lhs = "[study.doe]\nkind = \"latin-hypercube\"\nsamples = 4\nseed = 1\n";
   expect_refused(parse(lhs + "[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"gaussian\"\n"),
                  "study.toml:9:16:", "'gaussian' is not one of");
-  expect_refused(parse(lhs + "[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"uniform\"\nmin = 5\nmax = 1\n"),
-                 "study.toml:9:16:", "min < max");
-  expect_refused(parse(lhs + "[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"normal\"\nmean = 1\nsd = -1\n"),
-                 "study.toml:11:6:", "out of range");
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"uniform\"\nmin = 1\nmax = 2\n"),
-                 "study.toml:5:16:", "latin-hypercube");
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = [-5]\n"), "study.toml:5:11:",
-                 "out of range, must be in [0, inf]");
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.rotors\"\nvalues = [{ a = 1 }]\n"), "study.toml:5:11:",
-                 "vary a table's keys");
-  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload\"\nvalues = [1]\n"), "study.toml:4:7:", "is a table");
-  expect_refused(parse("[[study.parameters]]\nkey = \"field.heliostats\"\nvalues = [1]\n"), "study.toml:4:7:",
-                 "does not enter the design job");
+  expect_refused(
+      parse(lhs +
+            "[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"uniform\"\nmin = 5\nmax = 1\n"),
+      "study.toml:9:16:", "min < max");
+  expect_refused(
+      parse(lhs +
+            "[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"normal\"\nmean = 1\nsd = -1\n"),
+      "study.toml:11:6:", "out of range");
+  expect_refused(
+      parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\ndistribution = \"uniform\"\nmin = 1\nmax = 2\n"),
+      "study.toml:5:16:", "latin-hypercube");
+  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = [-5]\n"),
+                 "study.toml:5:11:", "out of range, must be in [0, inf]");
+  expect_refused(parse("[[study.parameters]]\nkey = \"design.rotors\"\nvalues = [{ a = 1 }]\n"),
+                 "study.toml:5:11:", "vary a table's keys");
+  expect_refused(parse("[[study.parameters]]\nkey = \"design.payload\"\nvalues = [1]\n"),
+                 "study.toml:4:7:", "is a table");
+  expect_refused(parse("[[study.parameters]]\nkey = \"field.heliostats\"\nvalues = [1]\n"),
+                 "study.toml:4:7:", "does not enter the design job");
   expect_refused(parse("[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = [1]\nvalue = 3\n"),
                  "study.toml:6:9:", "unknown key");
-  expect_refused(parse("[study.doe]\nkind = \"latin-hypercube\"\nsamples = 4\n[[study.parameters]]\nkey = \"design.payload.water_g\"\nvalues = [1]\n"),
+  expect_refused(parse("[study.doe]\nkind = \"latin-hypercube\"\nsamples = 4\n[[study.parameters]]\nkey = "
+                       "\"design.payload.water_g\"\nvalues = [1]\n"),
                  "study.toml:4:8:", "needs seed");
 }
 
@@ -192,7 +203,8 @@ TEST(StudyReference, TheReferenceDocumentsEveryStudyKeyAndTheCorpusHoldsEach) {
   for (const auto& f : files) {
     const auto s = load_study(f.string());
     ASSERT_TRUE(s) << s.error().to_string();
-    std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
+    std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t,
+                                                                           const std::string& prefix) {
       for (const auto& [k, node] : t) {
         const std::string path = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
         present.insert(path);

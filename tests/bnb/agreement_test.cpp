@@ -41,8 +41,9 @@ void expect_agreement(std::uint64_t seed, const std::string& nlp, Outcome& tally
   ++tally.optimal;
   ASSERT_TRUE(found.best && truth.best);
   EXPECT_NEAR(found.objective, truth.objective, 1e-6 * std::max(1.0, std::abs(truth.objective)))
-      << inst.label << "\nbnb: " << problem->describe(found.best->leaf) << "\nenum: " << problem->describe(truth.best->leaf)
-      << "\n" << found.full_report();
+      << inst.label << "\nbnb: " << problem->describe(found.best->leaf)
+      << "\nenum: " << problem->describe(truth.best->leaf) << "\n"
+      << found.full_report();
   // Independent re-check of both designs.
   for (const Summary* s : {&truth, &found}) {
     const DesignCheck check = check_design(*problem, *s->best);

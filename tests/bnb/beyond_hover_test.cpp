@@ -69,23 +69,27 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafWithConstraintsBeyondHover) {
         const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
         ++nodes;
         Leaf leaf;
-        for (int a : sets[0]) for (int b : sets[1]) for (int c2 : sets[2]) for (int d : sets[3]) for (int e : sets[4]) {
-          leaf.index = {a, b, c2, d, e};
-          const auto r = pb->solve_leaf(leaf);
-          if (!r.feasible) {
-            // Feasible under the hover constraints alone: the new ones did the refusing.
-            ConstraintLimits hover_only = pb->setup().limits;
-            for (const auto& def : constraint_table()) {
-              if (is_beyond_hover(def.id)) hover_only.disable(def.id);
-            }
-            if (pb->solve_leaf(leaf, hover_only).feasible) ++refused;
-            continue;
-          }
-          const double score = to_score(pb->setup().objective, r.objective);
-          ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
-          EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
-          ++checked;
-        }
+        for (int a : sets[0])
+          for (int b : sets[1])
+            for (int c2 : sets[2])
+              for (int d : sets[3])
+                for (int e : sets[4]) {
+                  leaf.index = {a, b, c2, d, e};
+                  const auto r = pb->solve_leaf(leaf);
+                  if (!r.feasible) {
+                    // Feasible under the hover constraints alone: the new ones did the refusing.
+                    ConstraintLimits hover_only = pb->setup().limits;
+                    for (const auto& def : constraint_table()) {
+                      if (is_beyond_hover(def.id)) hover_only.disable(def.id);
+                    }
+                    if (pb->solve_leaf(leaf, hover_only).feasible) ++refused;
+                    continue;
+                  }
+                  const double score = to_score(pb->setup().objective, r.objective);
+                  ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
+                  EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
+                  ++checked;
+                }
       }
     }
     std::printf("[ %s ] %d nodes, %d feasible leaves bounded, %d leaves refused by the new constraints\n", m.name,
@@ -103,7 +107,8 @@ TEST(FlightModels, BranchAndBoundAgreesWithEnumerationWithConstraintsBeyondHover
       auto problem = testing::build_problem(inst);
       ASSERT_TRUE(problem) << problem.error().to_string();
       const auto [truth, found] = testing::enumerate_and_branch(*problem);
-      ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n" << found.full_report();
+      ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n"
+                                                                               << found.full_report();
       // The node NLPs run without the take-off and wind rows (they once counted them and all failed).
       EXPECT_EQ(found.failed_nodes, 0) << inst.label;
       if (truth.status == SolveStatus::kInfeasible) {
@@ -153,11 +158,11 @@ TEST(GustMargin, AHoverFeasibleDesignIsRefusedByAFifteenMetreGust) {
   EXPECT_NEAR(c0.auw_kg, 12.197, 5e-4);
   EXPECT_NEAR(c0.max_thrust_n / (9.81 * c0.auw_kg), 3.094, 5e-4);  // passes a calm margin of 3
 
-  auto gusty = load_formulation(kSource + "/formulations/thesis-40min.toml",
-                                {{"design.constraints.gust_thrust_margin", "3"},
-                                 {"design.flight.gust_m_s", "15"},
-                                 {"design.flight.frontal_area_m2", "0.4"},
-                                 {"design.flight.drag_coefficient", "1.0"}});
+  auto gusty =
+      load_formulation(kSource + "/formulations/thesis-40min.toml", {{"design.constraints.gust_thrust_margin", "3"},
+                                                                     {"design.flight.gust_m_s", "15"},
+                                                                     {"design.flight.frontal_area_m2", "0.4"},
+                                                                     {"design.flight.drag_coefficient", "1.0"}});
   ASSERT_TRUE(gusty) << gusty.error().to_string();
   auto pb = Problem::build(*gusty, shipped_catalog());
   ASSERT_TRUE(pb) << pb.error().to_string();
@@ -188,7 +193,8 @@ TEST(GustMargin, AHoverFeasibleDesignIsRefusedByAFifteenMetreGust) {
 // [design.flight] settings are needed by the constraints that use them and refused without one.
 TEST(GustMargin, FlightSettingsAreNeededByTheirConstraintsAndRefusedWithout) {
   const std::string f = kSource + "/formulations/thesis-40min.toml";
-  auto missing = load_formulation(f, {{"design.constraints.gust_thrust_margin", "2"}, {"design.flight.gust_m_s", "10"}});
+  auto missing =
+      load_formulation(f, {{"design.constraints.gust_thrust_margin", "2"}, {"design.flight.gust_m_s", "10"}});
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("frontal_area_m2"), std::string::npos) << missing.error().message;
   auto unused = load_formulation(f, {{"design.flight.climb_rate_m_s", "2"}});
@@ -222,10 +228,10 @@ TEST(GustMargin, FlightSettingsAreNeededByTheirConstraintsAndRefusedWithout) {
 // The take-off ESC check takes the burst rating where the catalogue states one and the
 // continuous rating otherwise, and says which ESCs fell back.
 TEST(TakeoffRatings, BurstWhereStatedContinuousOtherwiseAndSaid) {
-  auto f = load_formulation(kSource + "/formulations/thesis-40min.toml",
-                            {{"design.constraints.takeoff_esc_current", "1"},
-                             {"design.constraints.cell_voltage", "false"},
-                             {"design.flight.climb_rate_m_s", "2"}});
+  auto f =
+      load_formulation(kSource + "/formulations/thesis-40min.toml", {{"design.constraints.takeoff_esc_current", "1"},
+                                                                     {"design.constraints.cell_voltage", "false"},
+                                                                     {"design.flight.climb_rate_m_s", "2"}});
   ASSERT_TRUE(f) << f.error().to_string();
   auto pb = Problem::build(*f, shipped_catalog());
   ASSERT_TRUE(pb) << pb.error().to_string();

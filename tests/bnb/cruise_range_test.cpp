@@ -343,7 +343,8 @@ TEST(CruiseRange, DesignReportShowsTheRangeAndItsSpeed) {
 // [design.flight] cruise settings are needed by min_range_km and refused without it or out of range.
 TEST(CruiseRange, CruiseSettingsAreNeededAndChecked) {
   const std::string f = kSource + "/formulations/thesis-40min.toml";
-  const std::vector<Override> drag = {{"design.flight.frontal_area_m2", "0.2"}, {"design.flight.drag_coefficient", "0.8"}};
+  const std::vector<Override> drag = {{"design.flight.frontal_area_m2", "0.2"},
+                                      {"design.flight.drag_coefficient", "0.8"}};
   auto with = [&](std::vector<Override> o) {
     o.insert(o.end(), drag.begin(), drag.end());
     return load_formulation(f, o);
@@ -353,7 +354,8 @@ TEST(CruiseRange, CruiseSettingsAreNeededAndChecked) {
   EXPECT_NE(no_speed.error().message.find("cruise_speed_max_m_s"), std::string::npos) << no_speed.error().message;
   auto too_fast = with({{"design.constraints.min_range_km", "10"}, {"design.flight.cruise_speed_max_m_s", "20"}});
   ASSERT_FALSE(too_fast);
-  EXPECT_NE(too_fast.error().to_string().find("cruise_speed_max_m_s"), std::string::npos) << too_fast.error().to_string();
+  EXPECT_NE(too_fast.error().to_string().find("cruise_speed_max_m_s"), std::string::npos)
+      << too_fast.error().to_string();
   auto crossed = with({{"design.constraints.min_range_km", "10"},
                        {"design.flight.cruise_speed_max_m_s", "8"},
                        {"design.flight.cruise_speed_min_m_s", "9"}});
@@ -362,7 +364,8 @@ TEST(CruiseRange, CruiseSettingsAreNeededAndChecked) {
   auto unused = load_formulation(f, {{"design.flight.cruise_speed_max_m_s", "8"}});
   ASSERT_FALSE(unused);
   EXPECT_NE(unused.error().message.find("min_range_km"), std::string::npos) << unused.error().message;
-  auto no_drag = load_formulation(f, {{"design.constraints.min_range_km", "10"}, {"design.flight.cruise_speed_max_m_s", "8"}});
+  auto no_drag =
+      load_formulation(f, {{"design.constraints.min_range_km", "10"}, {"design.flight.cruise_speed_max_m_s", "8"}});
   ASSERT_FALSE(no_drag);
   EXPECT_NE(no_drag.error().message.find("frontal_area_m2"), std::string::npos) << no_drag.error().message;
   auto ok = with({{"design.constraints.min_range_km", "10"}, {"design.flight.cruise_speed_max_m_s", "8"}});

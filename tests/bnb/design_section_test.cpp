@@ -50,7 +50,8 @@ battery_current = 1.8
 motor_current_2to1 = false
 esc_current_hover = 0.9
 max_auw_g = 25000
-)", "inline.toml");
+)",
+                                   "inline.toml");
   ASSERT_TRUE(f) << f.error().to_string();
   ASSERT_TRUE(f->design);
   const DesignSpec& d = *f->design;

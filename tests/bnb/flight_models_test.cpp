@@ -26,7 +26,8 @@ TEST(FlightModels, BranchAndBoundAgreesWithEnumeration) {
       t_bnb += found.seconds_total;
       leaves_enum += truth.leaf_solves;
       leaves_bnb += found.leaf_solves;
-      ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n" << found.full_report();
+      ASSERT_EQ(to_string(found.status), std::string(to_string(truth.status))) << inst.label << "\n"
+                                                                               << found.full_report();
       if (truth.status == SolveStatus::kInfeasible) {
         ++infeasible;
         continue;

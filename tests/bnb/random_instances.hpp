@@ -46,10 +46,12 @@ inline RandomInstance random_instance(std::uint64_t seed, int motors = 8, int es
   const int obj = static_cast<int>(rng() % 5);
   d.objective = static_cast<DesignObjective>(obj);
   d.rotors.clear();
-  for (int n : {4, 6, 8}) if (chance(0.6)) d.rotors.push_back(n);
+  for (int n : {4, 6, 8})
+    if (chance(0.6)) d.rotors.push_back(n);
   if (d.rotors.empty()) d.rotors.push_back(4);
   d.payload.devices.clear();
-  for (int k : {1, 2, 3}) if (chance(0.5)) d.payload.devices.push_back(k);
+  for (int k : {1, 2, 3})
+    if (chance(0.5)) d.payload.devices.push_back(k);
   if (d.payload.devices.empty()) d.payload.devices.push_back(1);
   d.payload.device_g = uniform(300, 3000);
   d.payload.water_g = uniform(0, 1500);

@@ -33,9 +33,10 @@ DesignProperties<double> thesis_28in() {
 
 // The eight continuous constraints of the thesis card, in this order, on with these limits.
 ConstraintLimits card(const std::array<double, 8>& v) {
-  const Constraint order[] = {Constraint::kThrustToWeight, Constraint::kBatteryCurrent, Constraint::kMotorCurrentHover,
-                              Constraint::kMotorCurrent2to1, Constraint::kEscCurrentHover, Constraint::kEscCurrent2to1,
-                              Constraint::kMaxAuw, Constraint::kMinFlightTime};
+  const Constraint order[] = {
+      Constraint::kThrustToWeight,   Constraint::kBatteryCurrent,  Constraint::kMotorCurrentHover,
+      Constraint::kMotorCurrent2to1, Constraint::kEscCurrentHover, Constraint::kEscCurrent2to1,
+      Constraint::kMaxAuw,           Constraint::kMinFlightTime};
   ConstraintLimits l;
   for (std::size_t i = 0; i < 8; ++i) {
     l.setting(order[i]).enabled = true;
@@ -86,7 +87,8 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
     setup.objective = std::vector<DesignObjective>{DesignObjective::kMaxFlightTime, DesignObjective::kMinMass,
                                                    DesignObjective::kMaxPayload, DesignObjective::kMinCost}[trial % 4];
     setup.limits = card({u(1.5, 2.5), u(1, 2), 1.0, 1.0, 1.0, 1.0, u(8000, 40000), u(5, 40)});
-    if (setup.objective == DesignObjective::kMaxFlightTime && trial % 2) setup.limits.disable(Constraint::kMinFlightTime);
+    if (setup.objective == DesignObjective::kMaxFlightTime && trial % 2)
+      setup.limits.disable(Constraint::kMinFlightTime);
     // The cost and payload constraints now and then (their reductions: a capacity cap, a payload floor).
     if (trial % 5 == 1) (void)setup.limits.enable(Constraint::kMaxCost, p.cost_fixed_usd + u(0, 1) * 0.05 * 40000);
     if (trial % 7 == 2) (void)setup.limits.enable(Constraint::kMinPayload, p.device_payload_kg * 1000 + u(-500, 4000));
@@ -97,7 +99,8 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
     if (r.feasible) {
       // The objective is the state's at the solution, to the bit (relaxed_solve shortcuts the
       // mass and cost objectives).
-      EXPECT_EQ(r.objective, objective_value(setup.objective, p, state_at(p, setup, c, r.capacity_mAh, r.extra_payload_kg)))
+      EXPECT_EQ(r.objective,
+                objective_value(setup.objective, p, state_at(p, setup, c, r.capacity_mAh, r.extra_payload_kg)))
           << "trial " << trial;
       // With a threshold above the optimum's score, an early exit must bound the optimum and score
       // below the threshold; with one below it, the solve is the full one.
@@ -114,8 +117,8 @@ TEST(RelaxedSolve, ExactSolveMatchesAFineGridOnRandomProperties) {
         EXPECT_LT(to_score(setup.objective, q.objective), threshold) << "trial " << trial;
         EXPECT_GE(to_score(setup.objective, q.objective), score) << "trial " << trial;
       }
-      const auto q = relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh},
-                                   score - 1e-9 * std::abs(score));
+      const auto q =
+          relaxed_solve(p, setup, c, {setup.capacity_min_mAh, setup.capacity_max_mAh}, score - 1e-9 * std::abs(score));
       EXPECT_FALSE(q.bound_only) << "trial " << trial;
       EXPECT_EQ(q.objective, r.objective) << "trial " << trial;
     }
@@ -179,7 +182,8 @@ TEST(RelaxationNlp, DualDerivativesMatchFiniteDifferences) {
     ASSERT_EQ(m, 8);
     std::vector<double> x{21.0, 2.0};
     x.resize(static_cast<std::size_t>(n));
-    std::vector<double> grad(static_cast<std::size_t>(n)), jac(static_cast<std::size_t>(n * m)), g0(static_cast<std::size_t>(m)), g1(g0);
+    std::vector<double> grad(static_cast<std::size_t>(n)), jac(static_cast<std::size_t>(n * m)),
+        g0(static_cast<std::size_t>(m)), g1(g0);
     ASSERT_TRUE(nlp.objective_gradient(x, grad));
     ASSERT_TRUE(nlp.constraint_jacobian(x, jac));
     for (int j = 0; j < n; ++j) {
@@ -189,11 +193,13 @@ TEST(RelaxationNlp, DualDerivativesMatchFiniteDifferences) {
       xm[static_cast<std::size_t>(j)] -= h;
       double fp = 0, fm = 0;
       ASSERT_TRUE(nlp.objective(xp, fp) && nlp.objective(xm, fm));
-      EXPECT_NEAR(grad[static_cast<std::size_t>(j)], (fp - fm) / (2 * h), 1e-6 * std::max(1.0, std::abs(grad[static_cast<std::size_t>(j)])));
+      EXPECT_NEAR(grad[static_cast<std::size_t>(j)], (fp - fm) / (2 * h),
+                  1e-6 * std::max(1.0, std::abs(grad[static_cast<std::size_t>(j)])));
       ASSERT_TRUE(nlp.constraints(xp, g1) && nlp.constraints(xm, g0));
       for (int i = 0; i < m; ++i) {
         const double fd = (g1[static_cast<std::size_t>(i)] - g0[static_cast<std::size_t>(i)]) / (2 * h);
-        EXPECT_NEAR(jac[static_cast<std::size_t>(i * n + j)], fd, 1e-6 * std::max(1.0, std::abs(fd))) << nlp.constraint_name(i);
+        EXPECT_NEAR(jac[static_cast<std::size_t>(i * n + j)], fd, 1e-6 * std::max(1.0, std::abs(fd)))
+            << nlp.constraint_name(i);
       }
     }
   }
@@ -310,22 +316,27 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafOfRandomNodes) {
           if (rng() % 2) sets[static_cast<std::size_t>(d)].push_back(i);
         }
         if (sets[static_cast<std::size_t>(d)].empty() && pb->domain_size(static_cast<Domain>(d)) > 0) {
-          sets[static_cast<std::size_t>(d)].push_back(static_cast<int>(rng() % static_cast<unsigned>(pb->domain_size(static_cast<Domain>(d)))));
+          sets[static_cast<std::size_t>(d)].push_back(
+              static_cast<int>(rng() % static_cast<unsigned>(pb->domain_size(static_cast<Domain>(d)))));
         }
       }
       const Box box = combine(*pb, summarise(*pb, sets));
       const auto relaxed = box.compatible ? relaxed_solve(box, pb->constants()) : RelaxedSolution{};
       const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
       Leaf leaf;
-      for (int a : sets[0]) for (int b : sets[1]) for (int c2 : sets[2]) for (int d : sets[3]) for (int e : sets[4]) {
-        leaf.index = {a, b, c2, d, e};
-        const auto r = pb->solve_leaf(leaf);
-        if (!r.feasible) continue;
-        const double score = to_score(pb->setup().objective, r.objective);
-        ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
-        EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
-        ++checked;
-      }
+      for (int a : sets[0])
+        for (int b : sets[1])
+          for (int c2 : sets[2])
+            for (int d : sets[3])
+              for (int e : sets[4]) {
+                leaf.index = {a, b, c2, d, e};
+                const auto r = pb->solve_leaf(leaf);
+                if (!r.feasible) continue;
+                const double score = to_score(pb->setup().objective, r.objective);
+                ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
+                EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
+                ++checked;
+              }
     }
   }
   EXPECT_GE(checked, 1000);
@@ -360,15 +371,19 @@ TEST(NodeBound, OptimisticCornerBoundsEveryLeafUnderEveryModel) {
         const double bound = relaxed.feasible ? to_score(pb->setup().objective, relaxed.objective) : -1e300;
         ++nodes;
         Leaf leaf;
-        for (int a : sets[0]) for (int b : sets[1]) for (int c2 : sets[2]) for (int d : sets[3]) for (int e : sets[4]) {
-          leaf.index = {a, b, c2, d, e};
-          const auto r = pb->solve_leaf(leaf);
-          if (!r.feasible) continue;
-          const double score = to_score(pb->setup().objective, r.objective);
-          ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
-          EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
-          ++checked;
-        }
+        for (int a : sets[0])
+          for (int b : sets[1])
+            for (int c2 : sets[2])
+              for (int d : sets[3])
+                for (int e : sets[4]) {
+                  leaf.index = {a, b, c2, d, e};
+                  const auto r = pb->solve_leaf(leaf);
+                  if (!r.feasible) continue;
+                  const double score = to_score(pb->setup().objective, r.objective);
+                  ASSERT_TRUE(relaxed.feasible) << inst.label << ": a feasible leaf under an infeasible corner";
+                  EXPECT_LE(score, bound + 1e-9 * std::abs(bound)) << inst.label;
+                  ++checked;
+                }
       }
     }
     std::printf("[ %s ] %d nodes, %d feasible leaves bounded\n", m.name, nodes, checked);

@@ -34,8 +34,9 @@ DesignParameters perturbed(const testing::RandomInstance& inst, std::mt19937_64&
   p.prices.motor_usd_per_g = u(0.2, 0.8);
   for (Constraint c : {Constraint::kThrustToWeight, Constraint::kBatteryCurrent, Constraint::kMotorCurrentHover}) {
     auto& s = p.limits.setting(c);
-    if (s.enabled) s.limit = std::clamp(s.limit * u(0.85, 1.15), constraint_def(c).limit_range.lo + 1e-9,
-                                        constraint_def(c).limit_range.hi);
+    if (s.enabled)
+      s.limit = std::clamp(s.limit * u(0.85, 1.15), constraint_def(c).limit_range.lo + 1e-9,
+                           constraint_def(c).limit_range.hi);
   }
   if (p.limits.on(Constraint::kMinFlightTime)) p.limits.setting(Constraint::kMinFlightTime).limit *= u(0.8, 1.2);
   if (p.max_discharge_c) *p.max_discharge_c *= u(0.8, 1.2);
@@ -114,9 +115,11 @@ TEST(Resolve, TheFlightModelsSettingsReSolveAsAFreshBuildWould) {
   // The data, motor and lipo models' numeric settings are parameters: set on a built problem
   // they give exactly what a build with them gives, under each non-thesis model (the thesis
   // propulsion with avionics watts leaves the closed form for the certified leaf solve).
-  const std::vector<std::pair<std::string, double>> settings = {
-      {"design.avionics_w", 35}, {"design.payload.electronics_w", 15}, {"design.batteries.cell_resistance_ohm", 0.006},
-      {"design.batteries.cutoff_cell_voltage_v", 3.45}, {"physics.max_duty", 0.9}};
+  const std::vector<std::pair<std::string, double>> settings = {{"design.avionics_w", 35},
+                                                                {"design.payload.electronics_w", 15},
+                                                                {"design.batteries.cell_resistance_ohm", 0.006},
+                                                                {"design.batteries.cutoff_cell_voltage_v", 3.45},
+                                                                {"physics.max_duty", 0.9}};
   int compared = 0, moved = 0;  // moved: the setting changed the optimum (it is not ignored)
   for (const auto& m : testing::kModelChoices) {
     int feasible = 0;
@@ -181,8 +184,9 @@ TEST(Resolve, TheObjectiveAndLimitsFastPathEqualsSetParameters) {
         for (Constraint c : {Constraint::kThrustToWeight, Constraint::kBatteryCurrent, Constraint::kMotorCurrentHover,
                              Constraint::kMinFlightTime}) {
           auto& st = p.limits.setting(c);
-          if (st.enabled) st.limit = std::clamp(st.limit * u(0.85, 1.15), constraint_def(c).limit_range.lo + 1e-9,
-                                                 constraint_def(c).limit_range.hi);
+          if (st.enabled)
+            st.limit = std::clamp(st.limit * u(0.85, 1.15), constraint_def(c).limit_range.lo + 1e-9,
+                                  constraint_def(c).limit_range.hi);
         }
         if (rng() % 3 == 0) {
           auto& cv = p.limits.setting(Constraint::kCellVoltage);

@@ -18,11 +18,11 @@ const std::string kSource = HELIODRONE_SOURCE_DIR;
 
 Problem shipped(const std::string& propulsion) {
   static const Catalog catalog = *load_catalog(kSource + "/catalog");
-  auto f = load_formulation(kSource + "/formulations/thesis-40min.toml",
-                            {{"physics.propulsion", "\"" + propulsion + "\""},
-                             {"design.batteries.model", "\"lipo\""},
-                             {"design.objective", "\"max-flight-time\""},
-                             {"design.rotors", "[4, 6]"}});
+  auto f =
+      load_formulation(kSource + "/formulations/thesis-40min.toml", {{"physics.propulsion", "\"" + propulsion + "\""},
+                                                                     {"design.batteries.model", "\"lipo\""},
+                                                                     {"design.objective", "\"max-flight-time\""},
+                                                                     {"design.rotors", "[4, 6]"}});
   if (!f) throw HeliodroneError(f.error());
   auto p = Problem::build(*f, catalog);
   if (!p) throw HeliodroneError(p.error());
@@ -48,8 +48,8 @@ TEST(SiteAirModels, ThinAirUnderTheDataAndMotorPropulsion) {
     const Summary found = solve(site, bnb_opt);
     const Summary truth = solve(site, enum_opt);
     ASSERT_TRUE(at_sea.best && found.best && truth.best);
-    EXPECT_NEAR(found.objective, truth.objective, 1e-6 * truth.objective) << site.describe(found.best->leaf) << " vs "
-                                                                          << site.describe(truth.best->leaf);
+    EXPECT_NEAR(found.objective, truth.objective, 1e-6 * truth.objective)
+        << site.describe(found.best->leaf) << " vs " << site.describe(truth.best->leaf);
     EXPECT_LT(found.objective, at_sea.objective) << "thin air costs flight time";
     EXPECT_LE(check_design(site, *found.best).worst_violation, 1e-7);
 

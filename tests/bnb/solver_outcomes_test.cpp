@@ -126,7 +126,8 @@ TEST(SolverOutcomes, InfeasibleProblemsNameTheConstraintNoItemMeets) {
     const Summary s = solve(*p, o);
     ASSERT_EQ(s.status, SolveStatus::kInfeasible);
     ASSERT_FALSE(s.infeasible_constraints.empty());
-    EXPECT_NE(s.infeasible_constraints.front().find("max_auw_g"), std::string::npos) << s.infeasible_constraints.front();
+    EXPECT_NE(s.infeasible_constraints.front().find("max_auw_g"), std::string::npos)
+        << s.infeasible_constraints.front();
   }
 }
 

@@ -49,8 +49,8 @@ TEST(SolverTies, EveryLeafWithinTheBandOfTheOptimumIsListed) {
               if (!r.feasible || std::abs(r.objective - s.objective) > band) continue;
               ++tied;
               EXPECT_NE(std::find(s.tied_leaves.begin(), s.tied_leaves.end(), leaf), s.tied_leaves.end())
-                  << inst.label << ": " << pb->describe(leaf) << " ties with " << pb->describe(s.best->leaf)
-                  << " at " << s.objective << " but is not listed";
+                  << inst.label << ": " << pb->describe(leaf) << " ties with " << pb->describe(s.best->leaf) << " at "
+                  << s.objective << " but is not listed";
             }
           }
         }

@@ -72,7 +72,8 @@ TEST(BonminBaseline, NeverBeatsOrContradictsEnumerationAndUsuallyAgrees) {
   std::ostringstream disagreements;
   for (int seed = 1; seed <= kInstances; ++seed) {
     const Instance in = small_instance(seed);
-    auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
+    auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}),
+                                       in.catalog, in.label);
     ASSERT_TRUE(problem) << in.label << ": " << problem.error().message;
     const bnb::Summary truth = enumerate(*problem);
     ASSERT_NE(truth.status, bnb::SolveStatus::kLimit) << in.label;
@@ -88,15 +89,16 @@ TEST(BonminBaseline, NeverBeatsOrContradictsEnumerationAndUsuallyAgrees) {
       EXPECT_LE(bnb::check_design(*problem, *b.best).worst_violation, 1e-6);
       ASSERT_TRUE(truth.best.has_value());
       const auto sense = problem->setup().objective;
-      EXPECT_LE(to_score(sense, b.objective),
-                to_score(sense, truth.objective) + 1e-6 * std::abs(truth.objective));
+      EXPECT_LE(to_score(sense, b.objective), to_score(sense, truth.objective) + 1e-6 * std::abs(truth.objective));
     }
     if (b.status == bnb::SolveStatus::kOptimal) ++bonmin_optimal;
-    const bool same = b.status == truth.status &&
-                      (truth.status != bnb::SolveStatus::kOptimal || relative_difference(b.objective, truth.objective) <= 1e-6);
-    if (same) ++agree;
-    else disagreements << "\n  " << in.label << ": enumeration " << to_string(truth.status) << " " << truth.objective
-                       << ", bonmin " << to_string(b.status) << " " << b.objective << " (" << b.message << ")";
+    const bool same = b.status == truth.status && (truth.status != bnb::SolveStatus::kOptimal ||
+                                                   relative_difference(b.objective, truth.objective) <= 1e-6);
+    if (same)
+      ++agree;
+    else
+      disagreements << "\n  " << in.label << ": enumeration " << to_string(truth.status) << " " << truth.objective
+                    << ", bonmin " << to_string(b.status) << " " << b.objective << " (" << b.message << ")";
   }
   std::printf("[ bonmin   ] %d of %d agree with enumeration, %d reported optimal%s\n", agree, kInstances,
               bonmin_optimal, disagreements.str().c_str());
@@ -108,7 +110,8 @@ TEST(BonminBaseline, NeverBeatsOrContradictsEnumerationAndUsuallyAgrees) {
 
 TEST(BonminBaseline, AgreesWithEnumerationOnAFlightTimeInstanceWithSos1) {
   const Instance in = small_instance(5);  // max flight time, 48 leaves
-  auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
+  auto problem =
+      bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
   ASSERT_TRUE(problem);
   const bnb::Summary truth = enumerate(*problem);
   ASSERT_EQ(truth.status, bnb::SolveStatus::kOptimal);
@@ -128,7 +131,8 @@ TEST(BonminBaseline, AnAbortInsideBonminEndsOnlyTheChildProcess) {
   // B-BB's implicit nlp-strong-branching trips a Cbc assertion (abort) on this pure-binary
   // screening model with Debian's Bonmin 1.8.9; the isolation must turn that into kLimit.
   const Instance in = small_instance(1);
-  auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
+  auto problem =
+      bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
   ASSERT_TRUE(problem);
   BonminOptions options;
   options.variable_selection = "nlp-strong-branching";
@@ -148,7 +152,8 @@ TEST(BonminBaseline, AnAbortInsideBonminEndsOnlyTheChildProcess) {
 
 TEST(BonminBaseline, FallsBackToAnotherBranchingRuleAfterAnAbort) {
   const Instance in = small_instance(1);
-  auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
+  auto problem =
+      bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
   ASSERT_TRUE(problem);
   const bnb::Summary truth = enumerate(*problem);
   BonminOptions options;
@@ -180,7 +185,8 @@ TEST(BonminBaseline, AgreesWithEnumerationOnTheThesisFormulations) {
 TEST(BonminBaseline, ReportsAnEmptyDomainAsInfeasibleWithoutRunningBonmin) {
   Instance in = small_instance(5);
   in.spec.motors.kv_min = 1e6;  // no motor passes the filter
-  auto problem = bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
+  auto problem =
+      bnb::Problem::build(in.spec, design_parameters(in.spec, PhysicsConstants{}, PriceRules{}), in.catalog, in.label);
   if (!problem) GTEST_SKIP() << "the builder refuses an empty domain itself: " << problem.error().message;
   const bnb::Summary b = solve_with_bonmin(*problem);
   EXPECT_EQ(b.status, bnb::SolveStatus::kInfeasible) << b.message;

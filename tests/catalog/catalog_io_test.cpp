@@ -151,8 +151,8 @@ TEST(ShippedCatalog, IdealToElectricalPowerRatioIsPlausible) {
       std::cout << "[ ratio outlier ] " << k.id << " median " << median << "\n";
     }
   }
-  std::cout << "[ ratio ] " << combos << " combinations, hover-range medians " << lo << " to " << hi << ", "
-            << outside << " outside 0.4-0.7\n";
+  std::cout << "[ ratio ] " << combos << " combinations, hover-range medians " << lo << " to " << hi << ", " << outside
+            << " outside 0.4-0.7\n";
   EXPECT_GE(combos, 300);
   EXPECT_LE(outside, combos / 20);  // at most 5 %
 }
@@ -164,7 +164,10 @@ TEST(ShippedCatalog, IdealToElectricalPowerRatioIsPlausible) {
 TEST(ShippedCatalog, ThrustCoefficientsAreNearTheirPropellersAndClasses) {
   auto c = load_catalog(kShipped);
   ASSERT_TRUE(c) << c.error().to_string();
-  struct Row { std::string prop, cls; double ct; };
+  struct Row {
+    std::string prop, cls;
+    double ct;
+  };
   std::map<std::string, Row> rows;
   for (const auto& k : c->combinations) {
     const Propeller* p = c->find_propeller(k.propeller_id);
@@ -178,7 +181,8 @@ TEST(ShippedCatalog, ThrustCoefficientsAreNearTheirPropellersAndClasses) {
     if (cts.size() != k.points.size()) continue;
     std::sort(cts.begin(), cts.end());
     const std::size_t m = cts.size();
-    rows[k.id] = {p->id, p->maker + std::to_string(p->blades), m % 2 ? cts[m / 2] : 0.5 * (cts[m / 2 - 1] + cts[m / 2])};
+    rows[k.id] = {p->id, p->maker + std::to_string(p->blades),
+                  m % 2 ? cts[m / 2] : 0.5 * (cts[m / 2 - 1] + cts[m / 2])};
   }
   auto median_of = [&](auto pick) {
     std::vector<double> v;
@@ -221,8 +225,8 @@ TEST(ShippedCatalog, IsReproducedByTheBuildScript) {
   std::string cmd = "python3 " + std::string(HELIODRONE_SOURCE_DIR) + "/scripts/build-catalog.py --sources " +
                     kSources + " --out " + out + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  for (const char* f : {"motors.csv", "propellers.csv", "combinations.csv", "combination_points.csv", "batteries.csv",
-                        "escs.csv"}) {
+  for (const char* f :
+       {"motors.csv", "propellers.csv", "combinations.csv", "combination_points.csv", "batteries.csv", "escs.csv"}) {
     EXPECT_EQ(slurp(out + "/" + f), slurp(kShipped + "/" + f)) << f << " differs from the script's output";
   }
   fs::remove_all(out);
@@ -269,21 +273,27 @@ class BadCatalog : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     files_ = {
-        {"motors.csv", "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
-                       "m1,Mk,M,100,500,6,12,test\n"},
-        {"propellers.csv", "id,maker,model,diameter_in,pitch_in,blades,source\n"
-                           "p1,Mk,P,28,9.2,2,test\n"},
-        {"combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                             "c1,m1,p1,48,12,9000,test\n"},
-        {"combination_points.csv", "combination_id,throttle_pct,thrust_g,power_w,source\n"
-                                   "c1,50,2500,250,test\n"
-                                   "c1,100,9000,1500,test\n"
-                                   "c1,75,5500,700,test\n"},
-        {"batteries.csv", "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                          "b1,Mk,B,12,16000,4000,15,test\n"
-                          "b2,Mk,B,12,22000,5400,25,test\n"},
-        {"escs.csv", "id,maker,model,max_current_a,min_cells,max_cells,mass_g,source\n"
-                     "e1,Mk,E,80,6,12,109,test\n"},
+        {"motors.csv",
+         "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
+         "m1,Mk,M,100,500,6,12,test\n"},
+        {"propellers.csv",
+         "id,maker,model,diameter_in,pitch_in,blades,source\n"
+         "p1,Mk,P,28,9.2,2,test\n"},
+        {"combinations.csv",
+         "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+         "c1,m1,p1,48,12,9000,test\n"},
+        {"combination_points.csv",
+         "combination_id,throttle_pct,thrust_g,power_w,source\n"
+         "c1,50,2500,250,test\n"
+         "c1,100,9000,1500,test\n"
+         "c1,75,5500,700,test\n"},
+        {"batteries.csv",
+         "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+         "b1,Mk,B,12,16000,4000,15,test\n"
+         "b2,Mk,B,12,22000,5400,25,test\n"},
+        {"escs.csv",
+         "id,maker,model,max_current_a,min_cells,max_cells,mass_g,source\n"
+         "e1,Mk,E,80,6,12,109,test\n"},
     };
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -316,44 +326,55 @@ TEST_F(BadCatalog, MissingColumn) {
 }
 
 TEST_F(BadCatalog, UnknownColumn) {
-  EXPECT_EQ(load_with("escs.csv", "id,maker,model,max_current_a,min_cells,max_cells,mass_g,source,colour\n"
-                                  "e1,Mk,E,80,6,12,109,test,red\n"),
-            at("escs.csv") + ":1: colour: unknown column; expected one of: id, maker, model, max_current_a, "
-                             "burst_current_a, min_cells, max_cells, mass_g, price_usd, source");
+  EXPECT_EQ(load_with("escs.csv",
+                      "id,maker,model,max_current_a,min_cells,max_cells,mass_g,source,colour\n"
+                      "e1,Mk,E,80,6,12,109,test,red\n"),
+            at("escs.csv") +
+                ":1: colour: unknown column; expected one of: id, maker, model, max_current_a, "
+                "burst_current_a, min_cells, max_cells, mass_g, price_usd, source");
 }
 
 TEST_F(BadCatalog, NotANumber) {
-  EXPECT_EQ(load_with("motors.csv", "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
-                                    "m1,Mk,M,100,heavy,6,12,test\n"),
+  EXPECT_EQ(load_with("motors.csv",
+                      "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
+                      "m1,Mk,M,100,heavy,6,12,test\n"),
             at("motors.csv") + ":2:13: mass_g: 'heavy' is not a finite number");
 }
 
 TEST_F(BadCatalog, NanAndInfinity) {
-  EXPECT_EQ(load_with("propellers.csv", "id,maker,model,diameter_in,pitch_in,blades,source\n"
-                                        "p1,Mk,P,nan,9.2,2,test\n"),
+  EXPECT_EQ(load_with("propellers.csv",
+                      "id,maker,model,diameter_in,pitch_in,blades,source\n"
+                      "p1,Mk,P,nan,9.2,2,test\n"),
             at("propellers.csv") + ":2:9: diameter_in: 'nan' is not a finite number");
-  EXPECT_EQ(load_with("propellers.csv", "id,maker,model,diameter_in,pitch_in,blades,source\n"
-                                        "p1,Mk,P,28,inf,2,test\n"),
+  EXPECT_EQ(load_with("propellers.csv",
+                      "id,maker,model,diameter_in,pitch_in,blades,source\n"
+                      "p1,Mk,P,28,inf,2,test\n"),
             at("propellers.csv") + ":2:12: pitch_in: 'inf' is not a finite number");
 }
 
 TEST_F(BadCatalog, ZeroOrNegativeMassCapacityVoltageDiameter) {
-  EXPECT_EQ(load_with("motors.csv", "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
-                                    "m1,Mk,M,100,0,6,12,test\n"),
+  EXPECT_EQ(load_with("motors.csv",
+                      "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
+                      "m1,Mk,M,100,0,6,12,test\n"),
             at("motors.csv") + ":2:13: mass_g: 0 must be greater than 0");
   files_["motors.csv"] = "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\nm1,Mk,M,100,500,6,12,test\n";
-  EXPECT_EQ(load_with("batteries.csv", "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                                       "b1,Mk,B,12,-16000,4000,15,test\n"),
+  EXPECT_EQ(load_with("batteries.csv",
+                      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+                      "b1,Mk,B,12,-16000,4000,15,test\n"),
             at("batteries.csv") + ":2:12: capacity_mAh: -16000 must be greater than 0");
-  files_["batteries.csv"] = "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                            "b1,Mk,B,12,16000,4000,15,test\n";
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m1,p1,0,12,9000,test\n"),
+  files_["batteries.csv"] =
+      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+      "b1,Mk,B,12,16000,4000,15,test\n";
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m1,p1,0,12,9000,test\n"),
             at("combinations.csv") + ":2:10: voltage_v: 0 must be greater than 0");
-  files_["combinations.csv"] = "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                               "c1,m1,p1,48,12,9000,test\n";
-  EXPECT_EQ(load_with("propellers.csv", "id,maker,model,diameter_in,pitch_in,blades,source\n"
-                                        "p1,Mk,P,-28,9.2,2,test\n"),
+  files_["combinations.csv"] =
+      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+      "c1,m1,p1,48,12,9000,test\n";
+  EXPECT_EQ(load_with("propellers.csv",
+                      "id,maker,model,diameter_in,pitch_in,blades,source\n"
+                      "p1,Mk,P,-28,9.2,2,test\n"),
             at("propellers.csv") + ":2:9: diameter_in: -28 must be greater than 0");
 }
 
@@ -366,79 +387,97 @@ TEST_F(BadCatalog, ValuesBeyondAnyMultirotorPartAreRefused) {
   EXPECT_EQ(load_with("motors.csv", motor_header + "m1,Mk,M,100,2e6,6,12,test\n"),
             at("motors.csv") + ":2:13: mass_g: 2000000 is out of range (0, 1000000]");
   files_["motors.csv"] = motor_header + "m1,Mk,M,100,500,6,12,test\n";
-  EXPECT_EQ(load_with("batteries.csv", "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,price_usd,source\n"
-                                       "b1,Mk,B,12,16000,4000,15,1e9,test\n"),
+  EXPECT_EQ(load_with("batteries.csv",
+                      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,price_usd,source\n"
+                      "b1,Mk,B,12,16000,4000,15,1e9,test\n"),
             at("batteries.csv") + ":2:26: price_usd: 1000000000 is out of range [0, 10000000]");
-  EXPECT_EQ(load_with("batteries.csv", "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                                       "b1,Mk,B,12,16000,4000,5000,test\n"),
+  EXPECT_EQ(load_with("batteries.csv",
+                      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+                      "b1,Mk,B,12,16000,4000,5000,test\n"),
             at("batteries.csv") + ":2:23: max_discharge_c: 5000 is out of range (0, 1000]");
-  files_["batteries.csv"] = "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                            "b1,Mk,B,12,16000,4000,15,test\n";
-  EXPECT_EQ(load_with("combination_points.csv", "combination_id,throttle_pct,thrust_g,power_w,source\n"
-                                                "c1,50,2500,250,test\n"
-                                                "c1,100,9000,1e12,test\n"),
+  files_["batteries.csv"] =
+      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+      "b1,Mk,B,12,16000,4000,15,test\n";
+  EXPECT_EQ(load_with("combination_points.csv",
+                      "combination_id,throttle_pct,thrust_g,power_w,source\n"
+                      "c1,50,2500,250,test\n"
+                      "c1,100,9000,1e12,test\n"),
             at("combination_points.csv") + ":3:13: power_w: 1000000000000 is out of range (0, 10000000]");
 }
 
 TEST_F(BadCatalog, DuplicatedId) {
-  EXPECT_EQ(load_with("motors.csv", "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
-                                    "m1,Mk,M,100,500,6,12,test\n"
-                                    "m1,Mk,M2,120,600,6,12,test\n"),
+  EXPECT_EQ(load_with("motors.csv",
+                      "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
+                      "m1,Mk,M,100,500,6,12,test\n"
+                      "m1,Mk,M2,120,600,6,12,test\n"),
             at("motors.csv") + ":3:1: id: duplicated id 'm1' (first on line 2)");
 }
 
 TEST_F(BadCatalog, UnknownMotorOrPropeller) {
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m9,p1,48,12,9000,test\n"),
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m9,p1,48,12,9000,test\n"),
             at("combinations.csv") + ":2:4: motor_id: unknown motor 'm9': no such id in motors.csv");
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m1,p9,48,12,9000,test\n"),
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m1,p9,48,12,9000,test\n"),
             at("combinations.csv") + ":2:7: propeller_id: unknown propeller 'p9': no such id in propellers.csv");
 }
 
 TEST_F(BadCatalog, PointOfUnknownCombination) {
-  EXPECT_EQ(load_with("combination_points.csv", "combination_id,throttle_pct,thrust_g,power_w,source\n"
-                                                "c1,50,2500,250,test\n"
-                                                "c1,100,9000,1500,test\n"
-                                                "c2,75,5500,700,test\n"),
-            at("combination_points.csv") + ":4:1: combination_id: unknown combination 'c2': no such id in "
-                                           "combinations.csv");
+  EXPECT_EQ(load_with("combination_points.csv",
+                      "combination_id,throttle_pct,thrust_g,power_w,source\n"
+                      "c1,50,2500,250,test\n"
+                      "c1,100,9000,1500,test\n"
+                      "c2,75,5500,700,test\n"),
+            at("combination_points.csv") +
+                ":4:1: combination_id: unknown combination 'c2': no such id in "
+                "combinations.csv");
 }
 
 TEST_F(BadCatalog, CombinationWithOnePoint) {
-  EXPECT_EQ(load_with("combination_points.csv", "combination_id,throttle_pct,thrust_g,power_w,source\n"
-                                                "c1,100,9000,1500,test\n"),
-            at("combinations.csv") + ":2:1: id: combination 'c1' has 1 thrust point(s) in combination_points.csv, "
-                                     "expected at least 2");
+  EXPECT_EQ(load_with("combination_points.csv",
+                      "combination_id,throttle_pct,thrust_g,power_w,source\n"
+                      "c1,100,9000,1500,test\n"),
+            at("combinations.csv") +
+                ":2:1: id: combination 'c1' has 1 thrust point(s) in combination_points.csv, "
+                "expected at least 2");
 }
 
 TEST_F(BadCatalog, ThrustNotIncreasingWithThrottle) {
   // Rows out of order in the file: the message names the row after sorting and its neighbour.
-  EXPECT_EQ(load_with("combination_points.csv", "combination_id,throttle_pct,thrust_g,power_w,source\n"
-                                                "c1,50,2500,250,test\n"
-                                                "c1,100,9000,1500,test\n"
-                                                "c1,75,740,700,test\n"),
-            at("combination_points.csv") + ":4:7: thrust_g: 740 g at 75 % throttle is not above 2500 g at 50 % "
-                                           "(line 2): thrust must increase with throttle");
+  EXPECT_EQ(load_with("combination_points.csv",
+                      "combination_id,throttle_pct,thrust_g,power_w,source\n"
+                      "c1,50,2500,250,test\n"
+                      "c1,100,9000,1500,test\n"
+                      "c1,75,740,700,test\n"),
+            at("combination_points.csv") +
+                ":4:7: thrust_g: 740 g at 75 % throttle is not above 2500 g at 50 % "
+                "(line 2): thrust must increase with throttle");
 }
 
 TEST_F(BadCatalog, CellsOutOfRange) {
-  EXPECT_EQ(load_with("batteries.csv", "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                                       "b1,Mk,B,30,16000,4000,15,test\n"),
+  EXPECT_EQ(load_with("batteries.csv",
+                      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+                      "b1,Mk,B,30,16000,4000,15,test\n"),
             at("batteries.csv") + ":2:9: cells: 30 is out of range [1, 24]");
-  files_["batteries.csv"] = "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
-                            "b1,Mk,B,12,16000,4000,15,test\n";
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m1,p1,56,14,9000,test\n"),
+  files_["batteries.csv"] =
+      "id,maker,model,cells,capacity_mAh,mass_g,max_discharge_c,source\n"
+      "b1,Mk,B,12,16000,4000,15,test\n";
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m1,p1,56,14,9000,test\n"),
             at("combinations.csv") + ":2:13: cells: 14 is outside the 6-12 cells of motor 'm1'");
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m1,p1,70,12,9000,test\n"),
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m1,p1,70,12,9000,test\n"),
             at("combinations.csv") + ":2:10: voltage_v: 70 V over 12 cells is 5.83 V per cell, expected 3 to 4.4");
 }
 
 TEST_F(BadCatalog, MaxThrustBelowItsPoints) {
-  EXPECT_EQ(load_with("combinations.csv", "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
-                                          "c1,m1,p1,48,12,8000,test\n"),
+  EXPECT_EQ(load_with("combinations.csv",
+                      "id,motor_id,propeller_id,voltage_v,cells,max_thrust_g,source\n"
+                      "c1,m1,p1,48,12,8000,test\n"),
             at("combinations.csv") + ":2:16: max_thrust_g: 8000 g is below the largest thrust of its points, 9000 g");
 }
 
@@ -452,10 +491,12 @@ TEST_F(BadCatalog, MissingFile) {
 }
 
 TEST_F(BadCatalog, CliCheckExitsTwoWithTheMessage) {
-  (void)load_with("motors.csv", "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
-                                "m1,Mk,M,100,0,6,12,test\n");
+  (void)load_with("motors.csv",
+                  "id,maker,model,kv_rpm_per_v,mass_g,min_cells,max_cells,source\n"
+                  "m1,Mk,M,100,0,6,12,test\n");
   std::string err = (fs::path(dir_) / "stderr.txt").string();
-  int status = std::system((std::string(HELIODRONE_BINARY) + " catalog check " + dir_ + " > /dev/null 2> " + err).c_str());
+  int status =
+      std::system((std::string(HELIODRONE_BINARY) + " catalog check " + dir_ + " > /dev/null 2> " + err).c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
   std::ifstream in(err);

@@ -1,6 +1,6 @@
-// `heliodrone design` on a coupled formulation (and `heliodrone` with no arguments), run as a program: the default formulation end to end with --out (every
-// file it names exists and parses), JSON on stdout, a period that cannot be met reported as
-// infeasible with exit status 3, and bad [coupled] keys refused with exit status 2.
+// `heliodrone design` on a coupled formulation (and `heliodrone` with no arguments), run as a program: the default
+// formulation end to end with --out (every file it names exists and parses), JSON on stdout, a period that cannot be
+// met reported as infeasible with exit status 3, and bad [coupled] keys refused with exit status 2.
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -56,10 +56,10 @@ TEST(CoupledCli, DefaultFormulationWritesEveryFileItNames) {
     GTEST_SKIP() << "gnuplot is not installed";
   }
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* section : {"The loop", "The drone", "The flight path", "The joint optimum", "motor", "propeller",
-                              "battery", "ESC", "thrust at hover", "mass without payload", "payload", "hover time",
-                              "price", "water per device", "airborne", "idle per set", "total time", "cycles per day",
-                              "drones"}) {
+  for (const char* section :
+       {"The loop", "The drone", "The flight path", "The joint optimum", "motor", "propeller", "battery", "ESC",
+        "thrust at hover", "mass without payload", "payload", "hover time", "price", "water per device", "airborne",
+        "idle per set", "total time", "cycles per day", "drones"}) {
     EXPECT_NE(r.out.find(section), std::string::npos) << section;
   }
   // Every file the summary names exists, and each parses as what it claims to be.

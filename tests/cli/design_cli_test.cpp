@@ -31,14 +31,12 @@ std::string q(const std::string& s) {
 // after the body, so the body's line numbers are the file's).
 std::string write(const std::string& body) {
   const fs::path file = scratch() / "design.toml";
-  std::ofstream(file) << "[formulation]\ncatalog = \"" << HELIODRONE_SOURCE_DIR << "/catalog\"\n" << body
-                      << "\n[design.masses]\nframe_g = 1971\n";
+  std::ofstream(file) << "[formulation]\ncatalog = \"" << HELIODRONE_SOURCE_DIR << "/catalog\"\n"
+                      << body << "\n[design.masses]\nframe_g = 1971\n";
   return file.string();
 }
 
-std::string formulation(const char* name) {
-  return (fs::path(HELIODRONE_SOURCE_DIR) / "formulations" / name).string();
-}
+std::string formulation(const char* name) { return (fs::path(HELIODRONE_SOURCE_DIR) / "formulations" / name).string(); }
 
 TEST(DesignCli, Thesis40MinutesGivesAFeasibleDesignInJsonWithEveryKey) {
   const auto r = run(q(formulation("thesis-40min.toml")) + " --format json");
@@ -60,7 +58,8 @@ TEST(DesignCli, Thesis40MinutesGivesAFeasibleDesignInJsonWithEveryKey) {
   // The catalogue used is echoed, with where the choice came from.
   EXPECT_NE(j["catalog"]["dir"].get<std::string>().find("catalog"), std::string::npos);
   EXPECT_NE(j["catalog"]["source"].get<std::string>().find("default"), std::string::npos);
-  for (const char* k : {"nodes", "nlp_solves", "seconds", "gap", "combinations"}) EXPECT_TRUE(j["stats"].contains(k)) << k;
+  for (const char* k : {"nodes", "nlp_solves", "seconds", "gap", "combinations"})
+    EXPECT_TRUE(j["stats"].contains(k)) << k;
   EXPECT_EQ(j["design"]["cells"], 12);
   EXPECT_EQ(j["design"]["rotors"], 4);
   // 40 min reached, in 1000 mAh steps, every constraint held.

@@ -92,7 +92,8 @@ TEST(ExitStatus, ThreeWhenInfeasible) {
   // is cleaned in several fills, so it is no longer infeasible).
   expect_status("path '" + write("tiny-battery.toml", "[path]\nflight_time_min = 0.5\ncharging = true\n") + "'", 3,
                 "more than the battery");
-  const std::string tiny = write("tiny.toml", "[field]\nkind = \"heliopod\"\nheliostats = 60\n[path]\nflight_time_min = 1e-8\n");
+  const std::string tiny =
+      write("tiny.toml", "[field]\nkind = \"heliopod\"\nheliostats = 60\n[path]\nflight_time_min = 1e-8\n");
   expect_status("path '" + tiny + "'", 3, "battery cycles a day, more than 1440");
 }
 

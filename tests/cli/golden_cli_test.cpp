@@ -125,7 +125,8 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"thesis-table-4-4", "sweep formulations/thesis-table-4-4.toml"},
                       GoldenCase{"thesis-field", "path formulations/thesis-field.toml"},
                       GoldenCase{"range-20km", "design formulations/range-20km.toml"},
-                      GoldenCase{"thesis-40min-front", "pareto formulations/thesis-40min.toml --objectives mass,flight-time"},
+                      GoldenCase{"thesis-40min-front",
+                                 "pareto formulations/thesis-40min.toml --objectives mass,flight-time"},
                       GoldenCase{"thesis-40min-sensitivity", "sensitivity formulations/thesis-40min.toml"}),
     [](const auto& info) {
       std::string n = info.param.name;

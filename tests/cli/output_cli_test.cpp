@@ -121,9 +121,8 @@ TEST(OutputCli, SigintAndSigtermCancelCleanlyWithStatus130And143) {
   for (int sig : {SIGINT, SIGTERM}) {
     const fs::path out = fresh("out");
     fs::create_directories(out);
-    const int status = interrupt({"path", f.string(), "--svg", (out / "p.svg").string(), "--timeline",
-                                  (out / "t.csv").string()},
-                                 out, sig);
+    const int status = interrupt(
+        {"path", f.string(), "--svg", (out / "p.svg").string(), "--timeline", (out / "t.csv").string()}, out, sig);
     ASSERT_TRUE(WIFSIGNALED(status)) << "exited " << WEXITSTATUS(status);
     EXPECT_EQ(WTERMSIG(status), sig);  // a shell reports 128 + the signal: 130 for SIGINT, 143 for SIGTERM
     EXPECT_TRUE(entries(out).empty()) << entries(out).front();
@@ -143,12 +142,14 @@ TEST(OutputCli, GnuplotFailureLeavesNoLogAndNoReport) {
   // A gnuplot that reports a version but fails to plot.
   const fs::path bin = fresh("fake-bin");
   fs::create_directories(bin);
-  std::ofstream(bin / "gnuplot") << "#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'gnuplot 5.4 patchlevel 4'; exit 0; fi\n"
-                                    "echo 'fake gnuplot: cannot plot' >&2\nexit 1\n";
+  std::ofstream(bin / "gnuplot")
+      << "#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'gnuplot 5.4 patchlevel 4'; exit 0; fi\n"
+         "echo 'fake gnuplot: cannot plot' >&2\nexit 1\n";
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   const fs::path out = fresh("report");
   const std::string cmd = "env PATH='" + bin.string() + ":/usr/bin:/bin' '" + HELIODRONE_BINARY + "' design '" +
-                          kDefault + "' --out '" + out.string() + "' > /dev/null 2> '" + (scratch() / "err").string() + "'";
+                          kDefault + "' --out '" + out.string() + "' > /dev/null 2> '" + (scratch() / "err").string() +
+                          "'";
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 1) << slurp(scratch() / "err");
@@ -172,7 +173,8 @@ TEST(OutputCli, EightRunsIntoOneFolderDoNotCollide) {
     cmd += "wait; }";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (int i = 0; i < 8; ++i) {
-      EXPECT_EQ(slurp(scratch() / ("status" + std::to_string(i))), "0\n") << slurp(scratch() / ("err" + std::to_string(i)));
+      EXPECT_EQ(slurp(scratch() / ("status" + std::to_string(i))), "0\n")
+          << slurp(scratch() / ("err" + std::to_string(i)));
     }
     for (const auto& name : entries(out)) {
       EXPECT_EQ(name.find(".heliodrone-"), std::string::npos) << name;

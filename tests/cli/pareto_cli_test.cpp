@@ -11,8 +11,9 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kF = std::string("'") + HELIODRONE_SOURCE_DIR + "/formulations/thesis-40min.toml'";
-const std::string kSet = " --set 'design.rotors=[4,6,8]' --set design.batteries.capacity_step_mAh=0"
-                         " --set design.required_flight_time_min=10";
+const std::string kSet =
+    " --set 'design.rotors=[4,6,8]' --set design.batteries.capacity_step_mAh=0"
+    " --set design.required_flight_time_min=10";
 
 TEST(ParetoCli, UnknownObjectiveExitsTwoAndListsTheValidOnes) {
   const auto dir = scratch_dir("pareto-");
@@ -79,8 +80,9 @@ TEST(ParetoCli, APointsCommandReRunsItWithTheCatalogueGivenOnTheCommandLine) {
 TEST(ParetoCli, InfeasibleExitsThreeAndWritesNothing) {
   const auto dir = scratch_dir("pareto-");
   const auto out = dir / "front";
-  const auto r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --range flight-time=200: --out '" +
-                                         out.string() + "'" + kSet);
+  const auto r =
+      run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --range flight-time=200: --out '" +
+                              out.string() + "'" + kSet);
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("infeasible"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "front.json"));
@@ -114,15 +116,16 @@ TEST(ParetoCli, OutWritesTheThreeFilesOrNone) {
   const auto dir = scratch_dir("pareto-");
   const auto out = dir / "front";
   fs::remove_all(out);
-  auto r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --points 10 --out '" + out.string() + "'" + kSet);
+  auto r = run_heliodrone(
+      dir, "pareto " + kF + " --objectives mass,flight-time --points 10 --out '" + out.string() + "'" + kSet);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"front.json", "front.csv", "front.svg"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   // A file where the folder should be: refused, status 1, nothing written.
   const auto blocked = dir / "blocked";
   fs::remove_all(blocked);
   { std::ofstream(blocked.string()) << "x"; }
-  r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --points 10 --out '" + (blocked / "sub").string() +
-                              "'" + kSet);
+  r = run_heliodrone(dir, "pareto " + kF + " --objectives mass,flight-time --points 10 --out '" +
+                              (blocked / "sub").string() + "'" + kSet);
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_TRUE(fs::is_regular_file(blocked));
 }

@@ -47,14 +47,16 @@ TEST(PathCli, JsonHasTheDocumentedKeysAndTheThesisNumbers) {
 }
 
 TEST(PathCli, OptionsReplaceTheFormulationsPath) {
-  auto r = run("path '" + kThesisField + "' --format json --water-l 0.8 --charging --devices 4 --drones 1 --scenario central");
+  auto r = run("path '" + kThesisField +
+               "' --format json --water-l 0.8 --charging --devices 4 --drones 1 --scenario central");
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["total_s"].get<double>(), 64680, 0.05 * 64680);
   EXPECT_NEAR(j["charging_s"].get<double>(), 7 * 3600, 0.05 * 7 * 3600);
   auto two = nlohmann::json::parse(run("path '" + kThesisField + "' --format json --drones 2").out);
   EXPECT_EQ(two["drones"].get<int>(), 2);
-  EXPECT_LT(two["total_s"].get<double>(), 0.6 * nlohmann::json::parse(run("path '" + kThesisField + "' --format json").out)["total_s"].get<double>());
+  EXPECT_LT(two["total_s"].get<double>(),
+            0.6 * nlohmann::json::parse(run("path '" + kThesisField + "' --format json").out)["total_s"].get<double>());
 }
 
 TEST(PathCli, SweepMarksTheLargestDeviceCountKeepingTheBuffer) {
@@ -74,7 +76,8 @@ TEST(PathCli, SweepMarksTheLargestDeviceCountKeepingTheBuffer) {
 
 TEST(PathCli, WritesTheDrawingAndTheTimeline) {
   const fs::path svg = scratch() / "path.svg", csv = scratch() / "timeline.csv";
-  auto r = run("path '" + kThesisField + "' --svg '" + svg.string() + "' --timeline '" + csv.string() + "' --scenario cart");
+  auto r =
+      run("path '" + kThesisField + "' --svg '" + svg.string() + "' --timeline '" + csv.string() + "' --scenario cart");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string s = slurp(svg);
   EXPECT_EQ(s.rfind("<svg", 0), 0u);

@@ -23,15 +23,17 @@ fs::path scratch() { return scratch_dir("heliodrone-sensitivity-cli-"); }
 bool have_gnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
 
 TEST(SensitivityCli, JsonCarriesTheKeysTheIssueNames) {
-  const auto r = run_heliodrone(scratch(), "sensitivity '" + kSource +
-                                               "/formulations/thesis-40min.toml' --format json --params "
-                                               "design.payload.water_g,physics.altitude_m,design.constraints.thrust_to_weight");
+  const auto r =
+      run_heliodrone(scratch(), "sensitivity '" + kSource +
+                                    "/formulations/thesis-40min.toml' --format json --params "
+                                    "design.payload.water_g,physics.altitude_m,design.constraints.thrust_to_weight");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_TRUE(j["constraints"].is_array());
   ASSERT_FALSE(j["constraints"].empty());
   for (const auto& c : j["constraints"]) {
-    for (const char* key : {"name", "value", "limit", "slack", "active", "multiplier", "objective_if_off", "design_if_off"}) {
+    for (const char* key :
+         {"name", "value", "limit", "slack", "active", "multiplier", "objective_if_off", "design_if_off"}) {
       EXPECT_TRUE(c.contains(key)) << key;
     }
   }
@@ -43,7 +45,8 @@ TEST(SensitivityCli, JsonCarriesTheKeysTheIssueNames) {
                             "range", "d_hover_power_w"}) {
       EXPECT_TRUE(p.contains(key)) << key;
     }
-    for (const char* key : {"low", "high", "design_below", "design_above"}) EXPECT_TRUE(p["range"].contains(key)) << key;
+    for (const char* key : {"low", "high", "design_below", "design_above"})
+      EXPECT_TRUE(p["range"].contains(key)) << key;
     EXPECT_TRUE(p["valid"].get<bool>()) << p["name"] << ": " << p["why"];
     EXPECT_LE(p["range"]["low"].get<double>(), p["value"].get<double>());
     EXPECT_GE(p["range"]["high"].get<double>(), p["value"].get<double>());
@@ -63,8 +66,9 @@ TEST(SensitivityCli, JsonCarriesTheKeysTheIssueNames) {
 }
 
 TEST(SensitivityCli, UnknownParameterIsRefusedWithStatusTwoAndTheValidNames) {
-  const auto r = run_heliodrone(scratch(), "sensitivity '" + kSource +
-                                               "/formulations/thesis-40min.toml' --params design.payload.water_g,physics.altitud_m");
+  const auto r = run_heliodrone(
+      scratch(),
+      "sensitivity '" + kSource + "/formulations/thesis-40min.toml' --params design.payload.water_g,physics.altitud_m");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("physics.altitud_m"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("physics.altitude_m"), std::string::npos) << "lists the valid names: " << r.err;
@@ -77,10 +81,11 @@ TEST(SensitivityCli, UnknownParameterIsRefusedWithStatusTwoAndTheValidNames) {
 // agree with `design` re-run with the parameter moved (continuous capacity: the design is the
 // continuous optimum).
 TEST(SensitivityCli, TheDataPropulsionAndLipoBatteryReportComesOutWithItsValuesChecked) {
-  const std::string f = "'" + kSource + "/formulations/thesis-40min.toml' --set physics.propulsion=data --set "
+  const std::string f = "'" + kSource +
+                        "/formulations/thesis-40min.toml' --set physics.propulsion=data --set "
                         "design.batteries.model=lipo --set design.batteries.capacity_step_mAh=0";
-  const auto r = run_heliodrone(scratch(), "sensitivity " + f +
-                                               " --format json --params design.payload.water_g,design.avionics_w");
+  const auto r = run_heliodrone(
+      scratch(), "sensitivity " + f + " --format json --params design.payload.water_g,design.avionics_w");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_TRUE(j["validity"]["valid"].get<bool>()) << j["validity"]["why"];
@@ -99,7 +104,8 @@ TEST(SensitivityCli, TheDataPropulsionAndLipoBatteryReportComesOutWithItsValuesC
   const auto& avionics = j["parameters"][1];
   ASSERT_TRUE(water["valid"].get<bool>() && avionics["valid"].get<bool>()) << water["why"] << avionics["why"];
   EXPECT_EQ(avionics["value"].get<double>(), 20);  // the default for new formulations' physics
-  const double dw = (design_objective("design.payload.water_g=900") - design_objective("design.payload.water_g=700")) / 200;
+  const double dw =
+      (design_objective("design.payload.water_g=900") - design_objective("design.payload.water_g=700")) / 200;
   EXPECT_NEAR(water["d_objective"].get<double>(), dw, 0.02 * dw);
   EXPECT_GT(water["d_auw_g"].get<double>(), 1.0);  // more than its own gram: a bigger battery too
   const double da = (design_objective("design.avionics_w=30") - design_objective("design.avionics_w=10")) / 20;
@@ -132,8 +138,9 @@ TEST(SensitivityCli, StudiesTheCoupledJobsFinalDrone) {
 }
 
 TEST(SensitivityCli, InfeasibleFormulationExitsThree) {
-  const auto r = run_heliodrone(scratch(), "sensitivity '" + kSource +
-                                               "/formulations/thesis-40min.toml' --set design.required_flight_time_min=400");
+  const auto r =
+      run_heliodrone(scratch(), "sensitivity '" + kSource +
+                                    "/formulations/thesis-40min.toml' --set design.required_flight_time_min=400");
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("no design"), std::string::npos) << r.err;
 }
@@ -151,8 +158,9 @@ TEST(SensitivityCli, OutWritesTheReportAndThePlotsWhole) {
     GTEST_SKIP() << "gnuplot is not installed";
   }
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* f : {"sensitivity.json", "tornado.svg", "tornado.dat", "tornado.gp", "range-design-payload-water_g.svg",
-                        "range-design-payload-water_g.dat", "range-physics-temperature_c.svg"}) {
+  for (const char* f :
+       {"sensitivity.json", "tornado.svg", "tornado.dat", "tornado.gp", "range-design-payload-water_g.svg",
+        "range-design-payload-water_g.dat", "range-physics-temperature_c.svg"}) {
     ASSERT_TRUE(fs::exists(out / f)) << f;
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
   }
@@ -183,8 +191,9 @@ TEST(SensitivityCli, EachObjectiveIfOffIsWhatItsCommandGives) {
   // thesis-40min gives its flight time as required_flight_time_min: switched off by that key, its
   // min-mass optimum is 7.4093 kg, the study's objective_if_off.
   const auto dir = scratch();
-  auto r = run_heliodrone(dir, "sensitivity '" + kSource + "/formulations/thesis-40min.toml' --format json --params "
-                                                           "design.payload.water_g");
+  auto r = run_heliodrone(dir, "sensitivity '" + kSource +
+                                   "/formulations/thesis-40min.toml' --format json --params "
+                                   "design.payload.water_g");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   int checked = 0;
@@ -211,8 +220,9 @@ TEST(SensitivityCli, EachObjectiveIfOffIsWhatItsCommandGives) {
   EXPECT_TRUE(flight_time);
   EXPECT_GE(checked, 5);
   // The other key switched off while required_flight_time_min gives a number: refused, not ignored.
-  r = run_heliodrone(dir, "design '" + kSource + "/formulations/thesis-40min.toml' --set "
-                                                 "design.constraints.min_flight_time_min=false");
+  r = run_heliodrone(dir, "design '" + kSource +
+                              "/formulations/thesis-40min.toml' --set "
+                              "design.constraints.min_flight_time_min=false");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("thesis-40min.toml:"), std::string::npos) << r.err;

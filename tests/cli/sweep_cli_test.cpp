@@ -29,9 +29,9 @@ std::string write(const std::string& name, const std::string& text) {
 
 const std::string kThesis = std::string(HELIODRONE_SOURCE_DIR) + "/formulations/thesis-table-4-4.toml";
 
-const std::set<std::string> kTargetKeys{"target_min", "diameter_in", "pitch_in",  "battery_mAh",
-                                        "battery_g",  "auw_g",       "rpm",       "power_w",
-                                        "current_a",  "torque_nm",   "flight_time_min", "feasible"};
+const std::set<std::string> kTargetKeys{"target_min",      "diameter_in", "pitch_in", "battery_mAh", "battery_g",
+                                        "auw_g",           "rpm",         "power_w",  "current_a",   "torque_nm",
+                                        "flight_time_min", "feasible"};
 
 TEST(SweepCli, ThesisSweepTableShowsTable44) {
   const RunResult r = run("sweep '" + kThesis + "'");
@@ -135,10 +135,13 @@ TEST(SweepCli, FilesThatCannotBeReadExitOne) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("heliodrone: " + missing + ": cannot open formulation file"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
-  const std::string f = write("combo.toml", "[drone]\npropulsion = \"data\"\n[sweep]\npropellers = [{ combination = \"x\" }]\n");
+  const std::string f =
+      write("combo.toml", "[drone]\npropulsion = \"data\"\n[sweep]\npropellers = [{ combination = \"x\" }]\n");
   r = run("sweep '" + f + "' --catalog '" + (scratch() / "no-such-catalog").string() + "'");
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("no-such-catalog: the catalogue folder does not exist (chosen by: --catalog)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-such-catalog: the catalogue folder does not exist (chosen by: --catalog)"),
+            std::string::npos)
+      << r.err;
   EXPECT_TRUE(r.out.empty());
 }
 
@@ -149,7 +152,8 @@ TEST(SweepCli, BadOptionsExitTwo) {
 }
 
 TEST(SweepCli, FormulationNamingAComboTheCatalogueLacksExitsTwo) {
-  const std::string f = write("combo.toml", "[drone]\npropulsion = \"data\"\n[sweep]\npropellers = [{ combination = \"x\" }]\n");
+  const std::string f =
+      write("combo.toml", "[drone]\npropulsion = \"data\"\n[sweep]\npropellers = [{ combination = \"x\" }]\n");
   const RunResult r = run("sweep '" + f + "' --catalog '" + std::string(HELIODRONE_SOURCE_DIR) + "/catalog'");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("combination 'x'"), std::string::npos) << r.err;

@@ -18,7 +18,8 @@ std::string message_of(const std::string& text) {
 }
 
 TEST(Csv, ReadsQuotedCellsCommentsAndCrlf) {
-  auto table = CsvTable::parse("\xEF\xBB\xBF# comment\r\nid,name,mass_g\r\na,\"x, \"\"y\"\"\",12.5\r\n\r\nb,z,3\r\n", "t.csv");
+  auto table =
+      CsvTable::parse("\xEF\xBB\xBF# comment\r\nid,name,mass_g\r\na,\"x, \"\"y\"\"\",12.5\r\n\r\nb,z,3\r\n", "t.csv");
   ASSERT_EQ(table.size(), 2u);
   EXPECT_EQ(table[0].text("name"), "x, \"y\"");
   EXPECT_DOUBLE_EQ(table[0].number("mass_g"), 12.5);

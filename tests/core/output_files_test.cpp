@@ -101,7 +101,7 @@ TEST(OutputFiles, AFolderThatCannotBeWrittenIsRefusedWhenStaging) {
   }
   fs::create_directories(dir / "a-folder");
   EXPECT_THROW(out.stage(dir / "a-folder"), HeliodroneError);  // the output is a folder
-  if (geteuid() != 0) {  // root writes into read-only folders
+  if (geteuid() != 0) {                                        // root writes into read-only folders
     fs::create_directories(dir / "ro");
     fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec);
     EXPECT_THROW(out.stage(dir / "ro" / "out.svg"), HeliodroneError);

@@ -53,7 +53,10 @@ TEST(TomlReader, RefusalsNamePositionKeyAndRule) {
             "t.toml:1:9: a: expected a number, found a string");
   EXPECT_EQ(error_of("a = [1, inf]\n", [](const TomlTable& t) { t.numbers("a"); }),
             "t.toml:1:9: a: inf is not a finite number");
-  EXPECT_EQ(error_of("a = \"z\"\n", [](const TomlTable& t) { t.choice_or("a", "x", {"x", "y"}); }),
+  EXPECT_EQ(error_of("a = \"z\"\n",
+                     [](const TomlTable& t) {
+                       t.choice_or("a", "x", {"x", "y"});
+                     }),
             "t.toml:1:5: a: 'z' is not one of: x, y");
   EXPECT_EQ(error_of("a = 1\n", [](const TomlTable& t) { t.boolean_or("a", false); }),
             "t.toml:1:5: a: expected true or false, found an integer");

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "catalog/catalog_io.hpp"
-#include "core/units.hpp"
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "design/coupled_loop.hpp"
 #include "design/joint.hpp"
 #include "design/sizer.hpp"
@@ -138,12 +138,13 @@ TEST(CoupledRounding, RoundsWaterUpAndFlightTimeToTheNearestStep) {
 }
 
 TEST(CoupledLoop, ThesisDroneReproducesFourDevicesPointEightLitresFortyMinutesTwoCycles) {
-  auto job = make_job("thesis.toml", std::string(kThesisDrone) + kField + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
+  auto job =
+      make_job("thesis.toml", std::string(kThesisDrone) + kField + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
   LoopResult loop = run_coupled_loop(*job->ev);
   const auto& d = loop.design;
   ASSERT_TRUE(d.feasible) << d.why;
-  EXPECT_EQ(loop.devices, 4);                 // the buffer rule (5 would leave about 40 s)
-  EXPECT_NEAR(d.water_l, 0.8, 1e-9);          // 1.29 L a day / 2 cycles + 0.15 L, in 0.05 L steps
+  EXPECT_EQ(loop.devices, 4);         // the buffer rule (5 would leave about 40 s)
+  EXPECT_NEAR(d.water_l, 0.8, 1e-9);  // 1.29 L a day / 2 cycles + 0.15 L, in 0.05 L steps
   EXPECT_EQ(d.cycles, 2);
   EXPECT_NEAR(d.design_flight_time_min, 40, 1e-9);
   EXPECT_EQ(d.drones, 1);
@@ -168,7 +169,8 @@ TEST(CoupledLoop, ThesisDroneReproducesFourDevicesPointEightLitresFortyMinutesTw
 }
 
 TEST(CoupledLoop, FixedPointIsConsistent) {
-  auto job = make_job("fixed.toml", std::string(kThesisDrone) + kField + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
+  auto job =
+      make_job("fixed.toml", std::string(kThesisDrone) + kField + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
   LoopResult loop = run_coupled_loop(*job->ev);
   const auto& d = loop.design;
   // The water the design carries is what its cycles need (within one 0.05 L step), and the
@@ -187,10 +189,12 @@ TEST(CoupledLegs, EachDesignedDroneFliesItsLegsAtItsOwnPower) {
   // [path] energy = "legs" in the coupled loop: the charging runs charge the designed drone's
   // own climb and forward-flight power (its masses, rotors, propeller and hover power with the
   // [path.legs] airframe), not the [path.legs] drone's (here an 8-rotor 40 kg aircraft).
-  const std::string legs = "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
-                           "[path.legs]\nmass_kg = 40\nrotors = 8\npropeller_diameter_in = 18\n"
-                           "frontal_area_m2 = 0.4\ndrag_coefficient = 1.0\ncruise_height_m = 10\n";
-  auto job = make_job("legs.toml", std::string(kThesisDrone) + kField + legs + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
+  const std::string legs =
+      "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
+      "[path.legs]\nmass_kg = 40\nrotors = 8\npropeller_diameter_in = 18\n"
+      "frontal_area_m2 = 0.4\ndrag_coefficient = 1.0\ncruise_height_m = 10\n";
+  auto job = make_job("legs.toml",
+                      std::string(kThesisDrone) + kField + legs + "[coupled]\nsizing = \"sweep\"\njoint = false\n");
   const LoopResult loop = run_coupled_loop(*job->ev);
   const auto& d = loop.design;
   ASSERT_TRUE(d.feasible) << d.why;
@@ -203,9 +207,11 @@ TEST(CoupledLegs, EachDesignedDroneFliesItsLegsAtItsOwnPower) {
   drag.drag_coefficient = 1.0;
   const double loaded_kg = d.drone->auw_g / 1000, empty_kg = d.drone->mass_without_payload_g / 1000;
   const double dia = units::inch_to_m(d.drone->diameter_in);
-  const auto loaded = leg_power_factors(loaded_kg, d.drone->rotors, dia, 1.225, d.drone->hover_power_w, 0.8, drag, 3.0, 1.0);
-  const auto empty = leg_power_factors(empty_kg, d.drone->rotors, dia, 1.225,
-                                       d.drone->hover_power_w * std::pow(empty_kg / loaded_kg, 1.5), 0.8, drag, 3.0, 1.0);
+  const auto loaded =
+      leg_power_factors(loaded_kg, d.drone->rotors, dia, 1.225, d.drone->hover_power_w, 0.8, drag, 3.0, 1.0);
+  const auto empty =
+      leg_power_factors(empty_kg, d.drone->rotors, dia, 1.225,
+                        d.drone->hover_power_w * std::pow(empty_kg / loaded_kg, 1.5), 0.8, drag, 3.0, 1.0);
   ASSERT_TRUE(loaded && empty);
   EXPECT_EQ(f.climb_loaded, loaded->climb);
   EXPECT_EQ(f.cruise_loaded, loaded->cruise);
@@ -239,8 +245,10 @@ TEST(CoupledLegs, EachDesignedDroneFliesItsLegsAtItsOwnPower) {
 // path job reads them. The loop's answer is the same as with them; the path job refuses it.
 TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
   const std::string airframe = "frontal_area_m2 = 0.4\ndrag_coefficient = 1.0\ncruise_height_m = 10\n";
-  const std::string full = "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n[path.legs]\nmass_kg = 40\n"
-                           "rotors = 8\npropeller_diameter_in = 18\n" + airframe;
+  const std::string full =
+      "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n[path.legs]\nmass_kg = 40\n"
+      "rotors = 8\npropeller_diameter_in = 18\n" +
+      airframe;
   const std::string lean = "energy = \"legs\"\n[path.legs]\n" + airframe;
   const std::string coupled = "[coupled]\nsizing = \"sweep\"\njoint = false\n";
   auto with = make_job("legs-full.toml", std::string(kThesisDrone) + kField + full + coupled);
@@ -259,14 +267,16 @@ TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
   EXPECT_EQ(refused.error().code, ErrorCode::kInvalidInput);
   EXPECT_NE(refused.error().message.find("[path.legs] mass_kg"), std::string::npos) << refused.error().message;
   // Half a drone, or a battery without one, is refused by name.
-  auto half = load_formulation(write_formulation("legs-half.toml", std::string(kThesisDrone) + kField +
-                                                                       "energy = \"legs\"\n[path.legs]\nmass_kg = 40\n" +
-                                                                       airframe + coupled));
+  auto half = load_formulation(write_formulation(
+      "legs-half.toml",
+      std::string(kThesisDrone) + kField + "energy = \"legs\"\n[path.legs]\nmass_kg = 40\n" + airframe + coupled));
   ASSERT_FALSE(half);
   EXPECT_NE(half.error().message.find("hover_power_w"), std::string::npos) << half.error().message;
-  auto battery = load_formulation(write_formulation(
-      "legs-battery.toml", std::string(kThesisDrone) + kField + "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
-                               "[path.legs]\n" + airframe + coupled));
+  auto battery = load_formulation(
+      write_formulation("legs-battery.toml", std::string(kThesisDrone) + kField +
+                                                 "energy = \"legs\"\nhover_power_w = 9000\nbattery_wh = 5000\n"
+                                                 "[path.legs]\n" +
+                                                 airframe + coupled));
   ASSERT_FALSE(battery);
   EXPECT_NE(battery.error().to_string().find("mass_kg"), std::string::npos) << battery.error().to_string();
 }
@@ -275,8 +285,9 @@ TEST(CoupledLegs, ACoupledFormulationNeedsOnlyTheLegsAirframe) {
 // below its rotors' profile power) fails the loop by that reason, at once: no station is added
 // for it (it was once taken for a relocation a battery could not fly).
 TEST(CoupledLegs, ADroneThatCannotFlyItsLegsIsInfeasibleByName) {
-  const std::string legs = "energy = \"legs\"\n[path.legs]\nfrontal_area_m2 = 0.4\ndrag_coefficient = 1.0\n"
-                           "cruise_height_m = 10\ndrive_efficiency = 0.02\n";
+  const std::string legs =
+      "energy = \"legs\"\n[path.legs]\nfrontal_area_m2 = 0.4\ndrag_coefficient = 1.0\n"
+      "cruise_height_m = 10\ndrive_efficiency = 0.02\n";
   auto job = make_job("legs-bad.toml", std::string(kThesisDrone) + kField + legs +
                                            "[coupled]\nsizing = \"sweep\"\njoint = false\nmax_stations = 4\n");
   std::string msg;
@@ -345,10 +356,11 @@ TEST(CoupledLoop, PayloadNoDroneCanLiftIsInfeasible) {
 TEST(CoupledJoint, NeverWorseThanTheLoopOnEachObjective) {
   for (const char* obj : {"min-fleet-cost", "min-field-time", "max-flight-time"}) {
     SCOPED_TRACE(obj);
-    auto job = make_job(std::string("joint-") + obj + ".toml",
-                        std::string(kThesisDrone) + kField +
-                            "[coupled]\nsizing = \"sweep\"\nmax_drones = 2\nmax_cycles_per_day = 3\njoint_objective = \"" +
-                            obj + "\"\n");
+    auto job =
+        make_job(std::string("joint-") + obj + ".toml",
+                 std::string(kThesisDrone) + kField +
+                     "[coupled]\nsizing = \"sweep\"\nmax_drones = 2\nmax_cycles_per_day = 3\njoint_objective = \"" +
+                     obj + "\"\n");
     LoopResult loop = run_coupled_loop(*job->ev);
     JointResult joint = run_joint_search(*job->ev, &loop);
     ASSERT_TRUE(joint.best);
@@ -478,23 +490,25 @@ TEST(CoupledSection, ReadsKeysAndRefusesUnknownOnesWithTheirLine) {
   EXPECT_EQ(s.joint_objective, JointObjective::kMinFieldTime);
   EXPECT_DOUBLE_EQ(s.prices.device_usd, 900);
 
-  const std::string bad = write_formulation("bad.toml", std::string(kThesisDrone) + kField +
-                                                            "[coupled]\nsizing = \"sweep\"\nwater_margn_l = 0.2\n");
+  const std::string bad = write_formulation(
+      "bad.toml", std::string(kThesisDrone) + kField + "[coupled]\nsizing = \"sweep\"\nwater_margn_l = 0.2\n");
   auto b = load_formulation(bad);
   ASSERT_FALSE(b);
   EXPECT_EQ(b.error().code, ErrorCode::kInvalidInput);
   EXPECT_NE(b.error().where.field.find("water_margn_l"), std::string::npos) << b.error().where.field;
   EXPECT_GT(b.error().where.line, 0);
-  const std::string word = write_formulation("word.toml", std::string(kThesisDrone) + kField +
-                                                              "[coupled]\ndevices = \"many\"\n");
+  const std::string word =
+      write_formulation("word.toml", std::string(kThesisDrone) + kField + "[coupled]\ndevices = \"many\"\n");
   EXPECT_FALSE(load_formulation(word));
   // [coupled] is checked in a formulation without [field]/[path] too (a misspelt key is not ignored).
   const std::string alone = write_formulation("alone.toml", std::string(kThesisDrone) + "[coupled]\nmax_dronez = 3\n");
   auto a2 = load_formulation(alone);
   ASSERT_FALSE(a2);
-  EXPECT_NE(a2.error().to_string().find("coupled.max_dronez: unknown key"), std::string::npos) << a2.error().to_string();
+  EXPECT_NE(a2.error().to_string().find("coupled.max_dronez: unknown key"), std::string::npos)
+      << a2.error().to_string();
   // The old [coupled.prices] says where prices went.
-  const std::string old = write_formulation("old.toml", std::string(kThesisDrone) + kField + "[coupled.prices]\nesc_usd = 1\n");
+  const std::string old =
+      write_formulation("old.toml", std::string(kThesisDrone) + kField + "[coupled.prices]\nesc_usd = 1\n");
   auto o = load_formulation(old);
   ASSERT_FALSE(o);
   EXPECT_NE(o.error().message.find("[prices]"), std::string::npos) << o.error().to_string();

@@ -65,7 +65,7 @@ struct Figure {
   double rounding = 0;
 };
 Figure figure(std::string text) {
-  static const std::map<std::string, double> words{{"one", 1}, {"two", 2}, {"three", 3}, {"four", 4},
+  static const std::map<std::string, double> words{{"one", 1},  {"two", 2}, {"three", 3}, {"four", 4},
                                                    {"five", 5}, {"six", 6}, {"seven", 7}};
   if (auto w = words.find(text); w != words.end()) return {w->second, 0.5};
   std::string digits;
@@ -101,9 +101,12 @@ std::vector<Claim> claims() {
        "design " + coupled + " --format json",
        [](const json& j) {
          const auto& b = j["joint"]["best"];
-         return std::vector<double>{b["devices"].get<double>(), b["cycles_per_day"].get<double>(),
-                                    b["water_per_device_l"].get<double>(), b["drone"]["rotors"].get<double>(),
-                                    b["drone"]["capacity_mAh"].get<double>(), b["fleet_cost_usd"].get<double>(),
+         return std::vector<double>{b["devices"].get<double>(),
+                                    b["cycles_per_day"].get<double>(),
+                                    b["water_per_device_l"].get<double>(),
+                                    b["drone"]["rotors"].get<double>(),
+                                    b["drone"]["capacity_mAh"].get<double>(),
+                                    b["fleet_cost_usd"].get<double>(),
                                     j["loop"]["fleet_cost_usd"].get<double>()};
        }},
       {kGuide, "min-fleet-cost field time",
@@ -118,9 +121,12 @@ std::vector<Claim> claims() {
        "design " + coupled + " --joint-objective min-field-time --format json",
        [](const json& j) {
          const auto& b = j["joint"]["best"];
-         return std::vector<double>{b["drones"].get<double>(), b["devices"].get<double>(),
-                                    b["cycles_per_day"].get<double>(), b["water_per_device_l"].get<double>(),
-                                    field_minutes(b), kHoursMinutes};
+         return std::vector<double>{b["drones"].get<double>(),
+                                    b["devices"].get<double>(),
+                                    b["cycles_per_day"].get<double>(),
+                                    b["water_per_device_l"].get<double>(),
+                                    field_minutes(b),
+                                    kHoursMinutes};
        }},
       {kGuide, "max-flight-time joint optimum",
        R"(max-flight-time: an (\d+)-rotor drone with ([\d ]+) mAh, ([\d.]+) min\.)",
@@ -134,7 +140,8 @@ std::vector<Claim> claims() {
        R"(`thesis-40min.toml --objectives mass,flight-time`: (\d+) points and (\w+) switch points)",
        "pareto " + thesis40 + " --objectives mass,flight-time --format json",
        [](const json& j) {
-         return std::vector<double>{j["listing"]["found"].get<double>(), static_cast<double>(j["switch_points"].size())};
+         return std::vector<double>{j["listing"]["found"].get<double>(),
+                                    static_cast<double>(j["switch_points"].size())};
        }},
       {kGuide, "the finite cost/flight-time front", R"(`cost,flight-time` (\d+) points\))",
        "pareto " + thesis40 + " --objectives cost,flight-time --format json",
@@ -165,7 +172,8 @@ std::vector<Claim> claims() {
          const auto& k = j["points"][j["knee"].get<std::size_t>()];
          EXPECT_NE(k["design"]["label"].get<std::string>().find("mn7005"), std::string::npos);
          EXPECT_EQ(k["design"]["rotors"], 8);
-         return std::vector<double>{k["objectives"]["mass"].get<double>(), k["objectives"]["flight-time"].get<double>()};
+         return std::vector<double>{k["objectives"]["mass"].get<double>(),
+                                    k["objectives"]["flight-time"].get<double>()};
        }},
       {kGuide, "the water's range",
        R"(to (\d+) g \(from (\d+) g\); then a P80 Kv100 on 32 x 11 in at ([\d ]+) mAh, ([\d.]+) kg; the MN701S wins again from (\d+) g)",
@@ -225,8 +233,8 @@ std::vector<std::string> check_claims(const Documents& docs, std::map<std::strin
       if (i + 1 < v.size() && v[i + 1] == kHoursMinutes) {
         const double said = figure(m[i + 1]).value * 60 + figure(m[i + 2]).value;
         if (!(std::abs(v[i] - said) < 1.0)) {
-          wrong.push_back(fmt::format("{}: {} says {} h {} min, the program {:.2f} min", c.what, c.file,
-                                      m[i + 1].str(), m[i + 2].str(), v[i]));
+          wrong.push_back(fmt::format("{}: {} says {} h {} min, the program {:.2f} min", c.what, c.file, m[i + 1].str(),
+                                      m[i + 2].str(), v[i]));
         }
         ++i;
         continue;
@@ -282,14 +290,14 @@ TEST(Readme, AWrongFigureInACopyOfTheDocumentsFails) {
 TEST(Readme, ItsCommandsRun) {
   const Documents docs = documents();
   const std::string sweep = "bash scripts/run.sh sweep formulations/thesis-table-4-4.toml --format json";
-  ASSERT_NE(docs.at("README.md").find(sweep), std::string::npos)
-      << "README.md no longer shows the sweep example";
+  ASSERT_NE(docs.at("README.md").find(sweep), std::string::npos) << "README.md no longer shows the sweep example";
   auto r = run_heliodrone(scratch_dir("readme-"), "sweep " + formulation("thesis-table-4-4.toml") + " --format json");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NO_THROW((void)json::parse(r.out));
-  const std::string pareto = "heliodrone pareto formulations/thesis-40min.toml --objectives mass,flight-time \\\n"
-                             "    --set 'design.rotors=[4,6,8]' --set design.batteries.capacity_step_mAh=0 \\\n"
-                             "    --set design.required_flight_time_min=10 --out front/";
+  const std::string pareto =
+      "heliodrone pareto formulations/thesis-40min.toml --objectives mass,flight-time \\\n"
+      "    --set 'design.rotors=[4,6,8]' --set design.batteries.capacity_step_mAh=0 \\\n"
+      "    --set design.required_flight_time_min=10 --out front/";
   EXPECT_NE(docs.at(kGuide).find(pareto), std::string::npos)
       << "the fenced Pareto example of " << kGuide << " changed: update this test";
 }
@@ -357,10 +365,11 @@ TEST(Readme, EveryLinkOfTheDocumentsLeadsSomewhere) {
 }
 
 TEST(Readme, AnchorsAreGitHubs) {
-  const auto a = anchors("# heliodrone\n## The thesis's sweep: `heliodrone sweep`\n"
-                         "```sh\n# not a heading\n```\n"
-                         "### Formulation sections `[drone]`, `[battery]` and `[sweep]`\n## Library layout\n"
-                         "### Library layout\n## 3. The coupled loop\n");
+  const auto a = anchors(
+      "# heliodrone\n## The thesis's sweep: `heliodrone sweep`\n"
+      "```sh\n# not a heading\n```\n"
+      "### Formulation sections `[drone]`, `[battery]` and `[sweep]`\n## Library layout\n"
+      "### Library layout\n## 3. The coupled loop\n");
   EXPECT_EQ(a, (std::set<std::string>{"heliodrone", "the-thesiss-sweep-heliodrone-sweep",
                                       "formulation-sections-drone-battery-and-sweep", "library-layout",
                                       "library-layout-1", "3-the-coupled-loop"}));

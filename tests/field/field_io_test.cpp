@@ -63,7 +63,8 @@ TEST(LayoutIo, RadialFieldRoundTripsAndGetsRowsByBands) {
 
 TEST(LayoutIo, SolarPilotExportWithTwoHeaderLinesAndNulls) {
   const std::string text =
-      "Template,In layout,Enabled,Loc. X,Loc. Y,Loc. Z,X focus,Y focus,Cant vect.,Cant vect.,Cant vect.,Aim pt. X,Aim pt. Y,Aim pt. Z,\n"
+      "Template,In layout,Enabled,Loc. X,Loc. Y,Loc. Z,X focus,Y focus,Cant vect.,Cant vect.,Cant vect.,Aim pt. X,Aim "
+      "pt. Y,Aim pt. Z,\n"
       ",,,[m],[m],[m],[m],[m],<i>,<j>,<k>,[m],[m],[m],\n"
       "0,1,1,-975.9,736.7,0.000000,NULL,NULL,NULL,NULL,NULL,-6.2,4.6,195.5\n"
       "0,0,1,5,5,0,NULL,NULL,NULL,NULL,NULL,0,0,195.5\n"
@@ -77,7 +78,8 @@ TEST(LayoutIo, SolarPilotExportWithTwoHeaderLinesAndNulls) {
 }
 
 TEST(LayoutIo, SolarPilotTwelveAndFourColumnRowsAndSam) {
-  Field twelve = parse_layout("0,10,20,0,NULL,NULL,NULL,NULL,NULL,0,0,100\n0,11,21,0,NULL,NULL,NULL,NULL,NULL,0,0,100\n", "d.csv");
+  Field twelve =
+      parse_layout("0,10,20,0,NULL,NULL,NULL,NULL,NULL,0,0,100\n0,11,21,0,NULL,NULL,NULL,NULL,NULL,0,0,100\n", "d.csv");
   ASSERT_EQ(twelve.heliostats.size(), 2u);
   EXPECT_DOUBLE_EQ(twelve.heliostats[1].x_m, 11);
   Field api = parse_layout("0,1126.85,1362.1,0\n0,36.59,879.35,0\n", "t.csv");
@@ -103,7 +105,8 @@ TEST(LayoutIo, BadFilesAreRefusedWithTheirLine) {
   EXPECT_EQ(error_of("0,1,2,0\n0,3,4\n"), "f.csv:2:1: expected 4 fields as on line 1, found 3");
   EXPECT_EQ(error_of("0,1,NaN,0\n"), "f.csv:1:5: y: 'NaN' is not a finite number");
   EXPECT_EQ(error_of("1,2,3\n", LayoutFormat::kSam), "f.csv:1:1: expected 2 fields (x, y), found 3");
-  EXPECT_EQ(error_of("0,1,1,5,5,0,NULL,NULL,NULL,NULL,NULL,0,0,abc\n", LayoutFormat::kSolarPilot), "f.csv:1:42: field 14: 'abc' is not a finite number");
+  EXPECT_EQ(error_of("0,1,1,5,5,0,NULL,NULL,NULL,NULL,NULL,0,0,abc\n", LayoutFormat::kSolarPilot),
+            "f.csv:1:42: field 14: 'abc' is not a finite number");
   EXPECT_EQ(error_of("1,2\n3,4\n1,2\n"), "f.csv:3:1: x: duplicate position (1, 2) of id '1' (line 1)");
   EXPECT_EQ(error_of(""), "f.csv:1:1: empty file: expected a header row");
 }
@@ -117,7 +120,8 @@ TEST(LayoutIo, CoordinatesOutOfRangeAreRefusedWithTheirPosition) {
   EXPECT_EQ(error_of("id,x,y,area_m2\n1,0,0,5000\n"), "f.csv:2:7: area_m2: 5000 is out of range (0, 1000]");
   EXPECT_EQ(error_of("# tower,1e8,0\nid,x,y\n1,0,0\n"), "f.csv:1:9: tower: 1e8 is out of range [-10000000, 10000000]");
   EXPECT_EQ(error_of("0,1e12,2,0\n"), "f.csv:1:3: x: 1e12 is out of range [-10000000, 10000000]");
-  EXPECT_EQ(error_of("1,2\n3,-5e300\n", LayoutFormat::kSam), "f.csv:2:3: y: -5e300 is out of range [-10000000, 10000000]");
+  EXPECT_EQ(error_of("1,2\n3,-5e300\n", LayoutFormat::kSam),
+            "f.csv:2:3: y: -5e300 is out of range [-10000000, 10000000]");
   // The limits themselves are accepted (projected coordinates: UTM northings reach 1e7 m).
   Field f = parse_layout("id,x,y\n1,-1e7,1e7\n2,1e7,-1e7\n3,9999999.999,1e7\n", "utm.csv");
   EXPECT_EQ(f.heliostats.size(), 3u);

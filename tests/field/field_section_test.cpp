@@ -84,16 +84,20 @@ TEST(FieldSection, FileKindResolvesAgainstTheFormulationFolder) {
 }
 
 TEST(FieldSection, BadValuesAreRefusedWithLineAndKey) {
-  EXPECT_EQ(error_of("[field]\nheliostats_per_pod = 7\n"), "dir/f.toml:2:22: field.heliostats_per_pod: 7 is out of range, must be in [1, 6]");
-  EXPECT_NE(error_of("[field]\nkind = \"pods\"\n").find("dir/f.toml:2:8: field.kind: 'pods' is not one of"), std::string::npos);
+  EXPECT_EQ(error_of("[field]\nheliostats_per_pod = 7\n"),
+            "dir/f.toml:2:22: field.heliostats_per_pod: 7 is out of range, must be in [1, 6]");
+  EXPECT_NE(error_of("[field]\nkind = \"pods\"\n").find("dir/f.toml:2:8: field.kind: 'pods' is not one of"),
+            std::string::npos);
   EXPECT_NE(error_of("[field]\nnear_pod_side_m = 2\n").find("dir/f.toml:2"), std::string::npos);
   EXPECT_NE(error_of("[path]\nscenario = \"truck\"\n").find("dir/f.toml:2:12: path.scenario"), std::string::npos);
   EXPECT_NE(error_of("[path]\nflight_time_min = 40\nhover_power_w = 900\nbattery_wh = 1000\n")
-                .find("path.flight_time_min: give either"), std::string::npos);
+                .find("path.flight_time_min: give either"),
+            std::string::npos);
   EXPECT_NE(error_of("[path]\nhover_power_w = 900\n").find("path.battery_wh: missing required key"), std::string::npos);
   EXPECT_NE(error_of("[path]\nstation_x_m = 3\n").find("path.station_y_m"), std::string::npos);
   // A key of another field kind is unknown here.
-  EXPECT_NE(error_of("[field]\nkind = \"file\"\nfile = \"x.csv\"\npods_per_row = 3\n").find("dir/f.toml:4"), std::string::npos);
+  EXPECT_NE(error_of("[field]\nkind = \"file\"\nfile = \"x.csv\"\npods_per_row = 3\n").find("dir/f.toml:4"),
+            std::string::npos);
   EXPECT_NE(error_of("[path]\nwater_per_device_l = 0\n").find("path.water_per_device_l"), std::string::npos);
 }
 

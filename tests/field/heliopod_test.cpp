@@ -15,7 +15,8 @@ namespace {
 double nearest_in_pod(const Field& f, int i) {
   double best = 1e300;
   for (int j = 0; j < static_cast<int>(f.heliostats.size()); ++j) {
-    if (j != i && f.heliostats[j].pod == f.heliostats[i].pod) best = std::min(best, distance_m(f.heliostats[i].pos(), f.heliostats[j].pos()));
+    if (j != i && f.heliostats[j].pod == f.heliostats[i].pod)
+      best = std::min(best, distance_m(f.heliostats[i].pos(), f.heliostats[j].pos()));
   }
   return best;
 }

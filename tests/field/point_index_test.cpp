@@ -17,7 +17,8 @@ double d2(const Point2& a, const Point2& b) {
 }
 
 // The k alive points nearest to q by (distance, index), skipping `skip`.
-std::vector<int> brute(const std::vector<Point2>& pts, const std::vector<char>& alive, const Point2& q, int skip, int k) {
+std::vector<int> brute(const std::vector<Point2>& pts, const std::vector<char>& alive, const Point2& q, int skip,
+                       int k) {
   std::vector<std::pair<double, int>> all;
   for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
     if (alive[i] && i != skip) all.emplace_back(d2(pts[i], q), i);

@@ -248,7 +248,8 @@ TEST(Scenarios, CartIdlePerSetEqualsCentralForTheSameDevicesAndField) {
   EXPECT_NEAR(cart.idle_per_set_s, central.idle_per_set_s, 0.1);
   EXPECT_NEAR(cart.idle_per_set_s, 216 - 3 * 43.5, 3);  // the thesis's T_c - (k - 1) t_r
   int same = 0;
-  for (std::size_t i = 0; i < central.sets.size(); ++i) same += std::abs(central.sets[i].idle_s - cart.sets[i].idle_s) < 1.0;
+  for (std::size_t i = 0; i < central.sets.size(); ++i)
+    same += std::abs(central.sets[i].idle_s - cart.sets[i].idle_s) < 1.0;
   EXPECT_GE(same, 0.8 * central.sets.size()) << same << " of " << central.sets.size();
   // With the thesis's 1 L a refill delays its device's next placement by the water trip (short
   // to the cart, long to the tower), which moves a few sets' waits; the steady state is the same.

@@ -94,9 +94,10 @@ TEST(LegEnergy, OneHeliostatFieldByHand) {
   // draw less than hover power would.
   EXPECT_LT(e.cruise_factor_loaded, 0.97);
   EXPECT_LT(drawn, 40 * 1200 + 40 * 1000);
-  std::printf("[ legs ] climb %.4f, cruise %.4f (loaded); climb %.4f, cruise %.4f (empty); %.0f J against %.0f J at hover\n",
-              e.climb_factor_loaded, e.cruise_factor_loaded, e.climb_factor_empty, e.cruise_factor_empty, drawn,
-              40.0 * 1200 + 40.0 * 1000);
+  std::printf(
+      "[ legs ] climb %.4f, cruise %.4f (loaded); climb %.4f, cruise %.4f (empty); %.0f J against %.0f J at hover\n",
+      e.climb_factor_loaded, e.cruise_factor_loaded, e.climb_factor_empty, e.cruise_factor_empty, drawn,
+      40.0 * 1200 + 40.0 * 1000);
 }
 
 // At the path level too: a leg's energy tends to the hover energy as the speed tends to 0.
@@ -165,8 +166,9 @@ TEST(LegEnergy, HoverChargingIgnoresTheLegFactors) {
 // The reader: "legs" needs the drone and a battery in watts; "hover" refuses [path.legs].
 TEST(LegEnergy, FormulationKeysAreCheckedByName) {
   const std::string head = "[field]\nkind = \"heliopod\"\nheliostats = 20\n[path]\n";
-  const std::string legs = "[path.legs]\nmass_kg = 12\nrotors = 4\npropeller_diameter_in = 26\n"
-                           "frontal_area_m2 = 0.3\ndrag_coefficient = 0.8\ncruise_height_m = 5\n";
+  const std::string legs =
+      "[path.legs]\nmass_kg = 12\nrotors = 4\npropeller_diameter_in = 26\n"
+      "frontal_area_m2 = 0.3\ndrag_coefficient = 0.8\ncruise_height_m = 5\n";
   auto ok = parse_formulation(head + "energy = \"legs\"\nhover_power_w = 1200\nbattery_wh = 900\n" + legs, "f.toml");
   ASSERT_TRUE(ok) << ok.error().to_string();
   ASSERT_TRUE(ok->field);

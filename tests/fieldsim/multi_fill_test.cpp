@@ -62,8 +62,8 @@ TEST(MultiFill, AHeliostatNeedingThreeFillsGetsThreeAndItsWaterExactly) {
     if (e.kind != EventKind::kCleanStart) continue;
     fills[e.heliostat] += 1;
     water[e.heliostat] += e.water_delta_l;
-    EXPECT_NEAR(e.water_delta_l, 1.0, 1e-12);                       // each fill a full tank
-    EXPECT_NEAR(e.duration_s, 216 * 100 / 2.23 / 3, 1e-9);          // a third of the heliostat
+    EXPECT_NEAR(e.water_delta_l, 1.0, 1e-12);               // each fill a full tank
+    EXPECT_NEAR(e.duration_s, 216 * 100 / 2.23 / 3, 1e-9);  // a third of the heliostat
   }
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(fills[i], 3) << i;
@@ -72,8 +72,8 @@ TEST(MultiFill, AHeliostatNeedingThreeFillsGetsThreeAndItsWaterExactly) {
   EXPECT_EQ(r.fills, 12);
   EXPECT_EQ(r.max_fills, 3);
   EXPECT_EQ(r.multi_fill_heliostats, 4);
-  EXPECT_EQ(r.fill_trips, 8);            // two mid-mirror trips per heliostat
-  EXPECT_EQ(r.drones[0].refills, 8 + 3); // + a refill on the way to heliostats 2, 3, 4 (tank empty)
+  EXPECT_EQ(r.fill_trips, 8);             // two mid-mirror trips per heliostat
+  EXPECT_EQ(r.drones[0].refills, 8 + 3);  // + a refill on the way to heliostats 2, 3, 4 (tank empty)
   // Water delivered = water needed: loaded (1 L tank + refills) = used + left.
   double refilled = 0;
   for (const auto& e : r.timeline) refilled += e.kind == EventKind::kRefill ? e.water_delta_l : 0.0;

@@ -164,9 +164,11 @@ TEST(DroneSection, BadInputsNameFileLineColumnKeyAndRule) {
             "f.toml:2:26: drone.mass_without_battery_g: -inf is not a finite number");
   EXPECT_EQ(error_of("[drone]\nmass_without_battery_g = 0\n"),
             "f.toml:2:26: drone.mass_without_battery_g: 0 is out of range, must be in (0, 1000000]");
-  EXPECT_EQ(error_of("[drone]\nrotors = 4\nrotors = 5\n"),
-            "f.toml:3:10: not valid TOML: Error while parsing key-value pair: cannot redefine existing integer 'rotors'");
-  EXPECT_EQ(error_of("[drone\n"), "f.toml:1:7: not valid TOML: Error while parsing table header: expected ']', saw '\\n'");
+  EXPECT_EQ(
+      error_of("[drone]\nrotors = 4\nrotors = 5\n"),
+      "f.toml:3:10: not valid TOML: Error while parsing key-value pair: cannot redefine existing integer 'rotors'");
+  EXPECT_EQ(error_of("[drone\n"),
+            "f.toml:1:7: not valid TOML: Error while parsing table header: expected ']', saw '\\n'");
   EXPECT_EQ(error_of("[drone]\npropulsion = \"blade\"\n"),
             "f.toml:2:14: drone.propulsion: 'blade' is not one of: momentum, data");
   EXPECT_EQ(error_of("[drone]\nmass_without_battery_g = 5863\n[drone.frame]\nmass_g = 1\n"),
@@ -184,8 +186,7 @@ TEST(DroneSection, BadInputsNameFileLineColumnKeyAndRule) {
             "f.toml:2:9: battery.cells: 6 cells, but the thesis-12s line is for 12 cells");
   EXPECT_EQ(error_of("[battery]\nfamily = \"catalog\"\nintercept_g = 100\n"),
             "f.toml:3:15: battery.intercept_g: an explicit mass line needs family = \"line\", not \"catalog\"");
-  EXPECT_EQ(error_of("[battery]\nintercept_g = 100\n"),
-            "f.toml:1:1: battery.slope_g_per_mAh: missing required key");
+  EXPECT_EQ(error_of("[battery]\nintercept_g = 100\n"), "f.toml:1:1: battery.slope_g_per_mAh: missing required key");
   EXPECT_EQ(error_of("[physics]\ndepth_of_discharge = 0.9\n[battery]\ndepth_of_discharge = 0.8\n"),
             "f.toml:4:22: battery.depth_of_discharge: set depth_of_discharge in [battery] or in [physics], not both");
 }

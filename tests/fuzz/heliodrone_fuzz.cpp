@@ -84,11 +84,55 @@ void spit(const fs::path& p, const std::string& text) {
 // Values that probe ranges, integer limits and float-to-int conversions. Counts that are valid
 // but huge (10^7 heliostats) are left out: a legitimately long run is not a finding.
 const char* const kInteresting[] = {
-    "0", "-0", "1", "-1", "2", "0.5", "-0.5", "64", "65", "1000", "1e-300", "1e-8", "4.9e-324", "1e300",
-    "-1e300", "1.7976931348623157e308", "1e15", "-1e15", "9e9", "1e10", "2147483647", "2147483648",
-    "-2147483649", "4294967296", "9223372036854775807", "9223372036854775808", "99999999", "100000000",
-    "100000001", "nan", "-nan", "inf", "-inf", "+inf", "1e", "0x10", "1_000", "\"\"", "true", "[]", "{}",
-    "NULL", "", "00", "1.5e-7", "36000", "366", "367", "10001",
+    "0",
+    "-0",
+    "1",
+    "-1",
+    "2",
+    "0.5",
+    "-0.5",
+    "64",
+    "65",
+    "1000",
+    "1e-300",
+    "1e-8",
+    "4.9e-324",
+    "1e300",
+    "-1e300",
+    "1.7976931348623157e308",
+    "1e15",
+    "-1e15",
+    "9e9",
+    "1e10",
+    "2147483647",
+    "2147483648",
+    "-2147483649",
+    "4294967296",
+    "9223372036854775807",
+    "9223372036854775808",
+    "99999999",
+    "100000000",
+    "100000001",
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "+inf",
+    "1e",
+    "0x10",
+    "1_000",
+    "\"\"",
+    "true",
+    "[]",
+    "{}",
+    "NULL",
+    "",
+    "00",
+    "1.5e-7",
+    "36000",
+    "366",
+    "367",
+    "10001",
 };
 
 struct Span {
@@ -102,8 +146,9 @@ std::vector<Span> numbers(const std::string& s) {
   std::vector<Span> out;
   std::size_t i = 0;
   while (i < s.size()) {
-    const bool start = std::isdigit(static_cast<unsigned char>(s[i])) ||
-                       ((s[i] == '-' || s[i] == '+') && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])));
+    const bool start =
+        std::isdigit(static_cast<unsigned char>(s[i])) ||
+        ((s[i] == '-' || s[i] == '+') && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])));
     if (!start || (i > 0 && is_word(s[i - 1]))) {
       ++i;
       continue;
@@ -145,7 +190,8 @@ class Mutator {
 
   std::string mutate(const Seed& seed, std::vector<std::string>& log) {
     std::string s = seed.text;
-    const int rounds = 1 + static_cast<int>(pick(4) == 0) + static_cast<int>(pick(8) == 0) + static_cast<int>(pick(16) == 0);
+    const int rounds =
+        1 + static_cast<int>(pick(4) == 0) + static_cast<int>(pick(8) == 0) + static_cast<int>(pick(16) == 0);
     for (int r = 0; r < rounds; ++r) s = once(s, seed, log);
     return s;
   }
@@ -166,15 +212,18 @@ class Mutator {
     if (what < 55 && !nums.empty()) {
       const Span sp = nums[pick(nums.size())];
       const int exp = static_cast<int>(pick(25)) - 12;
-      const std::string value = s.substr(sp.begin, sp.end - sp.begin) + (s.substr(sp.begin, sp.end - sp.begin).find_first_of("eE") == std::string::npos ? "e" + std::to_string(exp) : "");
+      const std::string value =
+          s.substr(sp.begin, sp.end - sp.begin) +
+          (s.substr(sp.begin, sp.end - sp.begin).find_first_of("eE") == std::string::npos ? "e" + std::to_string(exp)
+                                                                                          : "");
       log.push_back("number at " + std::to_string(sp.begin) + " scaled -> '" + value + "'");
       return s.substr(0, sp.begin) + value + s.substr(sp.end);
     }
     if (what < 68 && !s.empty()) {
       const std::size_t at = pick(s.size());
       const std::size_t op = pick(3);
-      static const char kBytes[] = {'\0', '\r', '\n', ',', '"', '\'', '#', '=', '[', ']', '{', '}', '\\', ' ', '\t',
-                                    '-', '.', 'e', 'x', '\x7f', '\xff', '\xc3'};
+      static const char kBytes[] = {'\0', '\r', '\n', ',',  '"', '\'', '#', '=', '[',    ']',    '{',
+                                    '}',  '\\', ' ',  '\t', '-', '.',  'e', 'x', '\x7f', '\xff', '\xc3'};
       const char b = pick(2) ? kBytes[pick(sizeof kBytes)] : static_cast<char>(pick(256));
       if (op == 0) {
         log.push_back("byte at " + std::to_string(at) + " replaced");
@@ -238,7 +287,8 @@ class Mutator {
     auto donor_lines = lines_of(donor.text);
     if (donor_lines.empty()) return s;
     const std::size_t from = pick(donor_lines.size()), at = pick(lines.size() + 1);
-    log.push_back("line " + std::to_string(from + 1) + " of " + donor.name + " inserted at line " + std::to_string(at + 1));
+    log.push_back("line " + std::to_string(from + 1) + " of " + donor.name + " inserted at line " +
+                  std::to_string(at + 1));
     lines.insert(lines.begin() + static_cast<long>(at), donor_lines[from]);
     return join(lines);
   }
@@ -253,10 +303,10 @@ struct Case {
   long long index = 0;
   const Seed* seed = nullptr;
   fs::path dir;
-  fs::path input;                  // the mutated file
-  std::vector<std::string> args;   // argv[1..]
-  std::vector<fs::path> outputs;   // files the program may write, scanned for NaN and infinity
-  std::vector<std::string> log;    // the mutations
+  fs::path input;                 // the mutated file
+  std::vector<std::string> args;  // argv[1..]
+  std::vector<fs::path> outputs;  // files the program may write, scanned for NaN and infinity
+  std::vector<std::string> log;   // the mutations
   pid_t pid = 0;
   std::chrono::steady_clock::time_point started;
 };
@@ -308,8 +358,10 @@ Case make_case(const Options& o, const std::vector<Seed>& seeds, long long index
       spit(c.input, text);
       const fs::path svg = c.dir / "out" / "path.svg";
       c.outputs.push_back(svg);
-      c.args = {"path", (o.source / "formulations" / "thesis-field.toml").string(), "--field", c.input.string(),
-                "--svg", svg.string(), "--timeline", (c.dir / "out" / "timeline.csv").string()};
+      c.args = {"path",       (o.source / "formulations" / "thesis-field.toml").string(),
+                "--field",    c.input.string(),
+                "--svg",      svg.string(),
+                "--timeline", (c.dir / "out" / "timeline.csv").string()};
       break;
     }
   }
@@ -376,7 +428,8 @@ bool has_non_finite(const std::string& text) {
 std::string judge(const Case& c, int status, bool timed_out, double seconds, double timeout_s) {
   const std::string out = slurp(c.dir / "stdout"), err = slurp(c.dir / "stderr");
   if (timed_out) return "time-out: still running after " + std::to_string(timeout_s) + " s";
-  if (WIFSIGNALED(status)) return "ended by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  if (WIFSIGNALED(status))
+    return "ended by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
   const int code = WEXITSTATUS(status);
   if (code == 127) return "could not run the program";
   if (code == 86 || code == 87) return "sanitizer report (exit " + std::to_string(code) + ")";
@@ -450,17 +503,28 @@ Options parse(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--program") o.program = value();
-      else if (a == "--source") o.source = value();
-      else if (a == "--corpus") o.corpus = value();
-      else if (a == "--out") o.out = value();
-      else if (a == "--cases") o.cases = std::stoi(value());
-      else if (a == "--seed") o.seed = std::stoull(value());
-      else if (a == "--jobs") o.jobs = std::stoi(value());
-      else if (a == "--timeout-s") o.timeout_s = std::stod(value());
-      else if (a == "--case") o.only_case = std::stoll(value());
-      else if (a == "--keep") o.keep = true;
-      else usage("unknown option " + a);
+      if (a == "--program")
+        o.program = value();
+      else if (a == "--source")
+        o.source = value();
+      else if (a == "--corpus")
+        o.corpus = value();
+      else if (a == "--out")
+        o.out = value();
+      else if (a == "--cases")
+        o.cases = std::stoi(value());
+      else if (a == "--seed")
+        o.seed = std::stoull(value());
+      else if (a == "--jobs")
+        o.jobs = std::stoi(value());
+      else if (a == "--timeout-s")
+        o.timeout_s = std::stod(value());
+      else if (a == "--case")
+        o.only_case = std::stoll(value());
+      else if (a == "--keep")
+        o.keep = true;
+      else
+        usage("unknown option " + a);
     } catch (const std::exception&) {
       usage("bad value for " + a);
     }

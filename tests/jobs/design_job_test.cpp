@@ -29,7 +29,8 @@ const Catalog& shipped() {
 
 // A [design] with the shipped catalogue and the thesis's frame and payload.
 Formulation design(const std::string& body, const std::vector<Override>& overrides = {}) {
-  const std::string text = "[formulation]\nname = \"t\"\n[design.masses]\nframe_g = 1971\n[design.payload]\nwater_g = 800\n" + body;
+  const std::string text =
+      "[formulation]\nname = \"t\"\n[design.masses]\nframe_g = 1971\n[design.payload]\nwater_g = 800\n" + body;
   auto f = parse_formulation(text, kSource + "/formulations/inline.toml", overrides);
   if (!f) throw HeliodroneError(f.error());
   return *f;
@@ -59,8 +60,9 @@ TEST(DesignJob, AStandAloneMinCostFormulationReturnsADesign) {
 }
 
 TEST(DesignJob, CapacitiesStayWithinTheFittedPacksUnlessAllowedAndThenAreFlagged) {
-  const std::string body = "[design]\nobjective = \"max-flight-time\"\nrotors = [6]\n"
-                           "[design.batteries]\nfamilies = [\"catalog\"]\ncells = [6]\ncapacity_max_mAh = 80000\n";
+  const std::string body =
+      "[design]\nobjective = \"max-flight-time\"\nrotors = [6]\n"
+      "[design.batteries]\nfamilies = [\"catalog\"]\ncells = [6]\ncapacity_max_mAh = 80000\n";
   const auto held = run(design(body));
   ASSERT_TRUE(held.has_design());
   double largest_6s = 0;
@@ -78,10 +80,11 @@ TEST(DesignJob, CapacitiesStayWithinTheFittedPacksUnlessAllowedAndThenAreFlagged
 }
 
 TEST(DesignJob, AnOwnBatteryLineIsUsed) {
-  const auto r = run(design("[design]\nobjective = \"min-mass\"\nrequired_flight_time_min = 35\n"
-                            "[design.batteries]\nfamilies = [\"light12\"]\n"
-                            "[design.batteries.lines.light12]\ncells = 12\nintercept_g = 900\n"
-                            "slope_g_per_mAh = 0.17\nmax_discharge_c = 20\n"));
+  const auto r =
+      run(design("[design]\nobjective = \"min-mass\"\nrequired_flight_time_min = 35\n"
+                 "[design.batteries]\nfamilies = [\"light12\"]\n"
+                 "[design.batteries.lines.light12]\ncells = 12\nintercept_g = 900\n"
+                 "slope_g_per_mAh = 0.17\nmax_discharge_c = 20\n"));
   ASSERT_TRUE(r.has_design()) << r.summary.message;
   const auto& d = *r.summary.design;
   EXPECT_EQ(d.battery, "light12");
@@ -90,8 +93,9 @@ TEST(DesignJob, AnOwnBatteryLineIsUsed) {
 }
 
 TEST(DesignJob, MakerFiltersMatchLeadingWordsAndListTheMakersWhenNothingMatches) {
-  const auto kde = run(design("[design]\nrotors = [4, 6, 8]\n[design.motors]\nmakers = [\"kde\"]\n"
-                              "[design.batteries]\nfamilies = [\"thesis-12s\"]\n"));
+  const auto kde =
+      run(design("[design]\nrotors = [4, 6, 8]\n[design.motors]\nmakers = [\"kde\"]\n"
+                 "[design.batteries]\nfamilies = [\"thesis-12s\"]\n"));
   ASSERT_TRUE(kde.has_design()) << kde.summary.message;
   EXPECT_EQ(kde.summary.design->motor.rfind("kde", 0), 0u) << kde.summary.design->motor;
   auto job = DesignJob::create(design("[design]\n[design.motors]\nmakers = [\"Nope\"]\n"), shipped());
@@ -104,8 +108,9 @@ TEST(DesignJob, MakerFiltersMatchLeadingWordsAndListTheMakersWhenNothingMatches)
 }
 
 TEST(DesignJob, ReSolvingEqualsLoadingWithTheValueOverridden) {
-  const std::string body = "[design]\nobjective = \"min-mass\"\nrequired_flight_time_min = 40\nrotors = [4, 6]\n"
-                           "[design.batteries]\nfamilies = [\"thesis-12s\"]\ncapacity_step_mAh = 1000\n";
+  const std::string body =
+      "[design]\nobjective = \"min-mass\"\nrequired_flight_time_min = 40\nrotors = [4, 6]\n"
+      "[design.batteries]\nfamilies = [\"thesis-12s\"]\ncapacity_step_mAh = 1000\n";
   auto job = DesignJob::create(design(body), shipped());
   ASSERT_TRUE(job);
   for (double water : {400.0, 900.0, 1500.0}) {
@@ -144,10 +149,12 @@ TEST(DesignJob, TheChosenModelsAreFlownAndShown) {
   EXPECT_NE(d.to_table().find("  models         propulsion data, battery lipo"), std::string::npos);
   EXPECT_EQ(d.to_json()["models"], d.summary.models);
   bool avionics_default = false;
-  for (const auto& x : d.defaults) avionics_default = avionics_default || (x.path == "design.avionics_w" && x.value == "20");
+  for (const auto& x : d.defaults)
+    avionics_default = avionics_default || (x.path == "design.avionics_w" && x.value == "20");
   EXPECT_TRUE(avionics_default);
   EXPECT_GT(d.summary.design->check.end_voltage_v, 0.0);
-  const auto t = run(design("[physics]\npropulsion = \"thesis\"\n" + body + "[design.batteries]\nmodel = \"thesis\"\n"));
+  const auto t =
+      run(design("[physics]\npropulsion = \"thesis\"\n" + body + "[design.batteries]\nmodel = \"thesis\"\n"));
   ASSERT_TRUE(t.has_design()) << t.summary.message;
   EXPECT_EQ(t.summary.models.rfind("propulsion thesis, battery thesis", 0), 0u) << t.summary.models;
   // The data model with its 20 W avionics and 80 % usable share needs a heavier drone.
@@ -161,11 +168,12 @@ TEST(DesignJob, TheChosenModelsAreFlownAndShown) {
 // The constraints beyond hover reach the design output (table and JSON rows) like any other,
 // and keep Bonmin, whose model is the thesis's closed form without them, out.
 TEST(DesignJob, ConstraintsBeyondHoverAreShownAndRefusedByBonmin) {
-  const std::string body = "[physics]\npropulsion = \"thesis\"\n[design]\nobjective = \"min-mass\"\n"
-                           "required_flight_time_min = 30\nrotors = [4]\n[design.batteries]\nmodel = \"thesis\"\n"
-                           "[design.constraints]\ngust_thrust_margin = 2.5\ntakeoff_battery_current = 1.5\n"
-                           "[design.flight]\ngust_m_s = 12\nfrontal_area_m2 = 0.3\ndrag_coefficient = 0.9\n"
-                           "climb_rate_m_s = 3\n";
+  const std::string body =
+      "[physics]\npropulsion = \"thesis\"\n[design]\nobjective = \"min-mass\"\n"
+      "required_flight_time_min = 30\nrotors = [4]\n[design.batteries]\nmodel = \"thesis\"\n"
+      "[design.constraints]\ngust_thrust_margin = 2.5\ntakeoff_battery_current = 1.5\n"
+      "[design.flight]\ngust_m_s = 12\nfrontal_area_m2 = 0.3\ndrag_coefficient = 0.9\n"
+      "climb_rate_m_s = 3\n";
   const auto d = run(design(body));
   ASSERT_TRUE(d.has_design()) << d.summary.message;
   const std::string table = d.to_table();
@@ -233,9 +241,9 @@ TEST(DesignJob, TheCoupledJobsDronesShowTheirRange) {
     EXPECT_LE((*drone)["best_range_speed_m_s"].get<double>(), 12);
   }
   const std::string table = r->to_table();
-  EXPECT_NE(table.find(fmt::format("  range                   {:.2f} km at",
-                                   j["loop"]["drone"]["range_km"].get<double>())),
-            std::string::npos)
+  EXPECT_NE(
+      table.find(fmt::format("  range                   {:.2f} km at", j["loop"]["drone"]["range_km"].get<double>())),
+      std::string::npos)
       << table;
   // Without the constraint no drone carries a range.
   auto plain = run_coupled(kSource + "/formulations/thesis-heliostat-cleaning.toml", {}, CoupledJobOptions{});

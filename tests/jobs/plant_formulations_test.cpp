@@ -23,8 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Plant {
-  const char* name;       // formulations/plants/NAME.toml
-  const char* needs;      // a file under ../shared the formulation reads ("": shipped)
+  const char* name;   // formulations/plants/NAME.toml
+  const char* needs;  // a file under ../shared the formulation reads ("": shipped)
   int heliostats;
   bool joint;             // also the joint search (seconds on the small plants)
   bool long_run = false;  // only with HELIODRONE_PLANT_TESTS=all (seconds each; benchmarks/plants.sh times them)
@@ -138,8 +138,7 @@ TEST(SyntheticPlant, AFixedFleetNeverLowersTheTankBelowOneMirrorsNeed) {
   // mirror's need. With no largest tank, the tank holds a whole 3 L heliostat at least.
   CoupledJobOptions o;
   o.joint = false;
-  auto job = run_coupled(synthetic_formulation(),
-                         {{"path.drones", "3"}, {"coupled.max_water_per_device_l", "0"}}, o);
+  auto job = run_coupled(synthetic_formulation(), {{"path.drones", "3"}, {"coupled.max_water_per_device_l", "0"}}, o);
   ASSERT_TRUE(job) << job.error().to_string();
   ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const PointEvaluation& pe = job->report.loop.design;
@@ -161,10 +160,9 @@ TEST(SyntheticPlant, AFixedFleetNeverLowersTheTankBelowOneMirrorsNeed) {
 }
 
 TEST(SyntheticPlant, TheJointSearchTriesTheListedDevicesAndStationsOnly) {
-  auto job = run_coupled(synthetic_formulation(),
-                         {{"coupled.joint_devices", "[2, 3]"}, {"coupled.joint_stations", "[1, 3]"},
-                          {"coupled.max_stations", "3"}},
-                         {});
+  auto job = run_coupled(
+      synthetic_formulation(),
+      {{"coupled.joint_devices", "[2, 3]"}, {"coupled.joint_stations", "[1, 3]"}, {"coupled.max_stations", "3"}}, {});
   ASSERT_TRUE(job) << job.error().to_string();
   ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const CoupledReport& r = job->report;
@@ -198,7 +196,8 @@ TEST(SyntheticPlant, TheCyclesLineAddsUp) {
   EXPECT_NE(table.find(expected), std::string::npos) << expected << "\n" << table;
   // cycles = ceil(daily flight / usable flight) with the longest flight the tank allows.
   ASSERT_TRUE(job->report.loop.longest);
-  EXPECT_EQ(pe.cycles, static_cast<int>(std::ceil(a / (std::floor(job->report.loop.longest->flight_time_min) - 7) - 1e-9)));
+  EXPECT_EQ(pe.cycles,
+            static_cast<int>(std::ceil(a / (std::floor(job->report.loop.longest->flight_time_min) - 7) - 1e-9)));
   EXPECT_NEAR(pe.design_flight_time_min, std::round(a / pe.cycles + 7), 1e-9);
 }
 
@@ -208,21 +207,24 @@ TEST(SyntheticPlant, ARelocationLongerThanABatteryAddsAStationInsteadOfFailing) 
   // field makes it fit.
   CoupledJobOptions o;
   o.joint = false;
-  auto job = run_coupled(synthetic_formulation(),
-                         {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "4"}}, o);
+  auto job =
+      run_coupled(synthetic_formulation(),
+                  {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "4"}}, o);
   ASSERT_TRUE(job) << job.error().to_string();
   ASSERT_EQ(job->outcome(), heliodrone::Outcome::kDone) << job->message;
   const CoupledReport& r = job->report;
   EXPECT_GE(r.loop.design.stations, 2);
   bool added = false;
-  for (const auto& it : r.loop.iterations) added |= it.change.find("a station inside the field shortens it") != std::string::npos;
+  for (const auto& it : r.loop.iterations)
+    added |= it.change.find("a station inside the field shortens it") != std::string::npos;
   EXPECT_TRUE(added);
   // The longest relocation with the way to a charger now fits the battery.
   EXPECT_LE(r.final_run.longest_task_s, r.loop.design.design_flight_time_min * 60);
   EXPECT_LT(r.final_run.farthest_station_m, 2500);
   // With one station allowed the same field is infeasible, naming the relocation.
-  auto one = run_coupled(synthetic_formulation(),
-                         {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "1"}}, o);
+  auto one =
+      run_coupled(synthetic_formulation(),
+                  {{"field.heliostats", "60"}, {"field.min_radius_m", "2500"}, {"coupled.max_stations", "1"}}, o);
   ASSERT_TRUE(one) << one.error().to_string();
   EXPECT_EQ(one->outcome(), heliodrone::Outcome::kInfeasible);
   EXPECT_NE(one->message.find("relocation"), std::string::npos) << one->message;
@@ -236,8 +238,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Plant{"solar-two", "field-sources/solar-two/layout.csv", 1926, false},
                       Plant{"gemasolar", "field-sources/gemasolar/layout.csv", 2650, false},
                       Plant{"gemasolar-fluxspt", "field-sources/gemasolar-fluxspt/layout.csv", 2649, false},
-                      Plant{"woomera", "", 9846, false},
-                      Plant{"solarpilot-test-field", "", 8661, false, true},
+                      Plant{"woomera", "", 9846, false}, Plant{"solarpilot-test-field", "", 8661, false, true},
                       Plant{"crescent-dunes", "field-sources/crescent-dunes/layout.csv", 10301, false, true},
                       Plant{"crescent-dunes-joint", "field-sources/crescent-dunes/layout.csv", 10301, true, true}),
     [](const ::testing::TestParamInfo<Plant>& info) {

@@ -112,10 +112,16 @@ TEST(ConstraintTable, RowDerivativesAreExact) {
   for (int trial = 0; trial < 20; ++trial) {
     const auto pd = some_properties(rng);
     DesignProperties<D> p;
-    static_cast<HoverProperties<D>&>(p) = HoverProperties<D>{pd.mass_fixed_kg, pd.rotors, pd.disk_area_m2, pd.voltage_v,
-                                                            pd.max_thrust_per_rotor_n, pd.motor_max_current_a,
-                                                            pd.esc_max_current_a, pd.battery_intercept_kg,
-                                                            pd.battery_slope_kg_per_mAh, pd.battery_max_discharge_c};
+    static_cast<HoverProperties<D>&>(p) = HoverProperties<D>{pd.mass_fixed_kg,
+                                                             pd.rotors,
+                                                             pd.disk_area_m2,
+                                                             pd.voltage_v,
+                                                             pd.max_thrust_per_rotor_n,
+                                                             pd.motor_max_current_a,
+                                                             pd.esc_max_current_a,
+                                                             pd.battery_intercept_kg,
+                                                             pd.battery_slope_kg_per_mAh,
+                                                             pd.battery_max_discharge_c};
     p.device_payload_kg = pd.device_payload_kg;
     p.cost_fixed_usd = pd.cost_fixed_usd;
     p.battery_usd_per_mAh = pd.battery_usd_per_mAh;

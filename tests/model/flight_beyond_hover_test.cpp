@@ -106,7 +106,8 @@ TEST(FlightBeyondHover, WindHoldTendsToHoverAndFollowsForwardFlightPower) {
   auto hover = t.prop.power_at(9.81 * m / 4, cond.where);
   ASSERT_TRUE(hover);
   const double tip = hover->rpm * std::numbers::pi / 30.0 * kDiameter / 2;
-  t.leaf.profile_share = hover_profile_power_w(tip, disk_area_m2(kDiameter), 1.225, RotorProfile{}) / hover->shaft_power_w;
+  t.leaf.profile_share =
+      hover_profile_power_w(tip, disk_area_m2(kDiameter), 1.225, RotorProfile{}) / hover->shaft_power_w;
   t.leaf.wind = true;
   const auto calm = flight_point<double>(t.leaf, cap, 0.0);
   ASSERT_TRUE(calm.ok);
@@ -124,8 +125,8 @@ TEST(FlightBeyondHover, WindHoldTendsToHoverAndFollowsForwardFlightPower) {
       EXPECT_NEAR(pt.state.wind_flight_time_s, calm.state.flight_time_s, 1e-5 * calm.state.flight_time_s);
       continue;
     }
-    EXPECT_NEAR(wind_w / full->battery_power_w, 1.0, 0.02) << v << " m/s: " << wind_w << " W against "
-                                                          << full->battery_power_w;
+    EXPECT_NEAR(wind_w / full->battery_power_w, 1.0, 0.02)
+        << v << " m/s: " << wind_w << " W against " << full->battery_power_w;
   }
 }
 

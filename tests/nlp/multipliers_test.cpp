@@ -11,8 +11,8 @@ namespace heliodrone::nlp {
 namespace {
 
 using testing::BoundedRosenbrock;
-using testing::Hs71;
 using testing::HoverLike;
+using testing::Hs71;
 
 TEST(LeastSquaresMultipliers, EqualIpoptsOnHs71WithAnInequalityAndAnEquality) {
   const Hs71 problem;

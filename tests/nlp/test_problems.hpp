@@ -12,7 +12,8 @@ namespace heliodrone::nlp::testing {
 // 1 <= x <= 5; f* = 17.0140173 at (1, 4.7429994, 3.8211503, 1.3794082).
 class Hs71 : public NlpProblem {
  public:
-  explicit Hs71(bool with_hessian = true, double sum_squares = 40) : hessian_(with_hessian), sum_squares_(sum_squares) {}
+  explicit Hs71(bool with_hessian = true, double sum_squares = 40)
+      : hessian_(with_hessian), sum_squares_(sum_squares) {}
   int num_variables() const override { return 4; }
   int num_constraints() const override { return 2; }
   void bounds(std::span<double> xl, std::span<double> xu, std::span<double> gl, std::span<double> gu) const override {

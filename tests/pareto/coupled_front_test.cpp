@@ -51,9 +51,10 @@ TEST(CoupledFront, IsTheNonDominatedSetOfEveryEvaluatedPoint) {
   std::vector<Vec> ours;
   for (const auto& p : front.points) ours.push_back(p.values);
   for (std::size_t i = 0; i < ours.size(); ++i) {
-    EXPECT_TRUE(std::any_of(all.begin(), all.end(), [&](const Vec& a) {
-      return weakly_dominates(a, ours[i], tol) && weakly_dominates(ours[i], a, tol);
-    })) << "front point " << i << " is an evaluated point";
+    EXPECT_TRUE(std::any_of(
+        all.begin(), all.end(),
+        [&](const Vec& a) { return weakly_dominates(a, ours[i], tol) && weakly_dominates(ours[i], a, tol); }))
+        << "front point " << i << " is an evaluated point";
     for (const auto& a : all) EXPECT_FALSE(dominates(a, ours[i], tol)) << "front point " << i;
   }
   for (std::size_t k : nondominated(all, Vec{0.0, 0.0})) {
@@ -76,11 +77,13 @@ TEST(CoupledFront, IsTheNonDominatedSetOfEveryEvaluatedPoint) {
     }
   }
   EXPECT_EQ(at, ours.size());
-  EXPECT_NEAR(front.hypervolume.value, hypervolume(ours, [&] {
-                Vec r;
-                for (std::size_t j = 0; j < objs.size(); ++j) r.push_back(front.hypervolume.reference[j]);
-                return r;
-              }()),
+  EXPECT_NEAR(front.hypervolume.value,
+              hypervolume(ours,
+                          [&] {
+                            Vec r;
+                            for (std::size_t j = 0; j < objs.size(); ++j) r.push_back(front.hypervolume.reference[j]);
+                            return r;
+                          }()),
               1e-9 * front.hypervolume.value);
 }
 

@@ -20,8 +20,8 @@ namespace {
 
 using bnb::Leaf;
 using bnb::Problem;
-using bnb::testing::RandomInstance;
 using bnb::testing::random_instance;
+using bnb::testing::RandomInstance;
 
 std::vector<Leaf> all_leaves(const Problem& pb) {
   std::vector<Leaf> out;
@@ -30,7 +30,8 @@ std::vector<Leaf> all_leaves(const Problem& pb) {
     for (l[bnb::kEscs] = 0; l[bnb::kEscs] < pb.domain_size(bnb::kEscs); ++l[bnb::kEscs])
       for (l[bnb::kFamilies] = 0; l[bnb::kFamilies] < pb.domain_size(bnb::kFamilies); ++l[bnb::kFamilies])
         for (l[bnb::kRotors] = 0; l[bnb::kRotors] < pb.domain_size(bnb::kRotors); ++l[bnb::kRotors])
-          for (l[bnb::kDevices] = 0; l[bnb::kDevices] < pb.domain_size(bnb::kDevices); ++l[bnb::kDevices]) out.push_back(l);
+          for (l[bnb::kDevices] = 0; l[bnb::kDevices] < pb.domain_size(bnb::kDevices); ++l[bnb::kDevices])
+            out.push_back(l);
   return out;
 }
 
@@ -68,7 +69,8 @@ Enumerated enumerate_front(const Problem& pb, const std::vector<ParetoObjective>
     std::vector<double> caps;
     if (setup.capacity_step_mAh > 0) {
       const double st = setup.capacity_step_mAh;
-      for (double c = st * std::ceil(setup.capacity_min_mAh / st - 1e-12); c <= setup.capacity_max_mAh * (1 + 1e-12); c += st) {
+      for (double c = st * std::ceil(setup.capacity_min_mAh / st - 1e-12); c <= setup.capacity_max_mAh * (1 + 1e-12);
+           c += st) {
         caps.push_back(c);
       }
     } else {
@@ -176,8 +178,8 @@ struct Case {
 
 std::vector<Case> cases() {
   using P = ParetoObjective;
-  const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime},       {P::kFlightTime, P::kCost},
-                                           {P::kEmptyMass, P::kFlightTime},  {P::kMass, P::kThrustMargin},
+  const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime},         {P::kFlightTime, P::kCost},
+                                           {P::kEmptyMass, P::kFlightTime},    {P::kMass, P::kThrustMargin},
                                            {P::kThrustMargin, P::kFlightTime}, {P::kPayload, P::kMass}};
   const std::vector<std::vector<P>> three = {{P::kMass, P::kFlightTime, P::kCost},
                                              {P::kFlightTime, P::kCost, P::kThrustMargin}};
@@ -192,8 +194,8 @@ std::vector<Case> cases() {
 // the closed form.
 std::vector<Case> model_cases() {
   using P = ParetoObjective;
-  const std::vector<std::vector<P>> two = {{P::kMass, P::kFlightTime}, {P::kFlightTime, P::kCost},
-                                           {P::kMass, P::kThrustMargin}, {P::kPayload, P::kMass}};
+  const std::vector<std::vector<P>> two = {
+      {P::kMass, P::kFlightTime}, {P::kFlightTime, P::kCost}, {P::kMass, P::kThrustMargin}, {P::kPayload, P::kMass}};
   std::vector<Case> out;
   for (std::uint64_t s = 201; s <= 216; ++s) {
     out.push_back({s, two[s % two.size()], s % 4 == 1, &bnb::testing::kModelChoices[s % 2 == 0 ? 1 : 2]});
@@ -256,8 +258,8 @@ void check_case(const Case& c, Tally& t) {
     for (std::size_t j = 0; j < m; ++j) tol[j] = 1e-6 * std::max(hi[j] - lo[j], 1e-6 * std::max(1.0, std::abs(hi[j])));
     Vec strict(m);  // rounding only: a point just past a jump of the front is a point of it
     for (std::size_t j = 0; j < m; ++j) strict[j] = 1e-6 * tol[j];
-    const std::size_t opt = static_cast<std::size_t>(
-        std::find(c.objectives.begin(), c.objectives.end(), f.optimised) - c.objectives.begin());
+    const std::size_t opt = static_cast<std::size_t>(std::find(c.objectives.begin(), c.objectives.end(), f.optimised) -
+                                                     c.objectives.begin());
     std::vector<std::size_t> held_all;
     for (std::size_t j = 0; j < m; ++j) {
       if (j != opt) held_all.push_back(j);
@@ -297,11 +299,11 @@ void check_case(const Case& c, Tally& t) {
                            std::all_of(held_all.begin(), held_all.end(),
                                        [&](std::size_t j) { return brute.y[k][j] <= ours[i][j] + 1e-6 * tol[j]; })
                      : dominates(brute.y[k], ours[i], strict);
-        ASSERT_FALSE(beaten)
-            << label << ": enumerated design " << pb.describe(brute.points[k].leaf) << " at "
-            << brute.points[k].capacity_mAh << " mAh (" << fmt::format("{}", fmt::join(brute.y[k], ", "))
-            << ") dominates point " << i << " " << p.design.label << " at " << p.design.capacity_mAh << " mAh ("
-            << fmt::format("{}", fmt::join(ours[i], ", ")) << ") status " << bnb::to_string(p.status);
+        ASSERT_FALSE(beaten) << label << ": enumerated design " << pb.describe(brute.points[k].leaf) << " at "
+                             << brute.points[k].capacity_mAh << " mAh ("
+                             << fmt::format("{}", fmt::join(brute.y[k], ", ")) << ") dominates point " << i << " "
+                             << p.design.label << " at " << p.design.capacity_mAh << " mAh ("
+                             << fmt::format("{}", fmt::join(ours[i], ", ")) << ") status " << bnb::to_string(p.status);
       }
     }
     ASSERT_TRUE(pb.set_parameters(formulation));
@@ -367,7 +369,8 @@ void check_case(const Case& c, Tally& t) {
         // sides are looked at further out, up to 1e-3 of the held objective's range.
         const double d0 = 2 * s.tolerance + 1e-9 * std::max(1.0, std::abs(s.value));
         std::set<std::string> sides;
-        for (double d : {d0, 1e-5 * (hi[held] - lo[held]), 1e-4 * (hi[held] - lo[held]), 1e-3 * (hi[held] - lo[held])}) {
+        for (double d :
+             {d0, 1e-5 * (hi[held] - lo[held]), 1e-4 * (hi[held] - lo[held]), 1e-3 * (hi[held] - lo[held])}) {
           if (d < d0) continue;
           sides.clear();
           for (double x : {s.value - d, s.value + d}) {
@@ -439,7 +442,8 @@ TEST_P(DesignFrontGroup, AgreesWithEnumeration) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, DesignFrontGroup, ::testing::Range<std::size_t>(0, (cases().size() + kGroup - 1) / kGroup));
+INSTANTIATE_TEST_SUITE_P(Seeds, DesignFrontGroup,
+                         ::testing::Range<std::size_t>(0, (cases().size() + kGroup - 1) / kGroup));
 
 // The default options on finite fronts (stepped capacities, no payload objective, 2 and 3
 // objectives): the front is enumeration's non-dominated set point for point when it has at most

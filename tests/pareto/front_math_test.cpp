@@ -68,7 +68,8 @@ TEST(Front, ExactFilterEqualsThePairwiseOne) {
   for (int m : {2, 3}) {
     for (int trial = 0; trial < 40; ++trial) {
       std::vector<Vec> pts(1 + rng() % 80, Vec(m));
-      for (auto& p : pts) for (auto& x : p) x = u(rng);
+      for (auto& p : pts)
+        for (auto& x : p) x = u(rng);
       EXPECT_EQ(nondominated(pts, Vec(m, 0.0)), nondominated(pts, Vec(m, 1e-300))) << m << "-D trial " << trial;
     }
   }

@@ -190,8 +190,9 @@ TEST(ParetoJob, AFrontUnderTheDataPropulsionAndLipoBatteryIsTheDesignJobs) {
     EXPECT_EQ(f.switches[i].from, f.segments[i].combination);
     EXPECT_EQ(f.switches[i].to, f.segments[i + 1].combination);
   }
-  EXPECT_TRUE(std::any_of(f.notes.begin(), f.notes.end(),
-                          [](const std::string& n) { return n.find("certified to a relative gap") != std::string::npos; }));
+  EXPECT_TRUE(std::any_of(f.notes.begin(), f.notes.end(), [](const std::string& n) {
+    return n.find("certified to a relative gap") != std::string::npos;
+  }));
   expect_points_rerun(f, over, 6, 1e-4);  // capacities to the certified leaf gap
   // A payload front there (its leaves are two-variable certified solves): the lightest drone
   // carries the devices only, and is the min-mass design.
@@ -228,11 +229,11 @@ TEST(ParetoJob, APayloadFrontOnSteppedCapacitiesIsMadeOfCurves) {
   const double payload_g = d->summary.design->check.payload_kg * 1000.0;
   EXPECT_NEAR(payload_g, 2944.3, 0.05);
   for (const auto& p : f.points) {
-    EXPECT_FALSE(p.values[0] <= 12560 && p.values[1] > payload_g + 1e-6) << p.values[0] << " g, " << p.values[1] << " g";
+    EXPECT_FALSE(p.values[0] <= 12560 && p.values[1] > payload_g + 1e-6)
+        << p.values[0] << " g, " << p.values[1] << " g";
   }
-  const auto holds = std::find_if(f.segments.begin(), f.segments.end(), [](const pareto::Segment& s) {
-    return s.from[0] <= 12560 && s.to[0] >= 12560;
-  });
+  const auto holds = std::find_if(f.segments.begin(), f.segments.end(),
+                                  [](const pareto::Segment& s) { return s.from[0] <= 12560 && s.to[0] >= 12560; });
   ASSERT_NE(holds, f.segments.end());
   EXPECT_EQ(holds->combination.substr(0, d->summary.design->label.size()), d->summary.design->label);
 }
@@ -309,7 +310,8 @@ TEST(ParetoJob, CoupledFrontHoldsTheJointSearchsOptima) {
     EXPECT_NEAR(p.values[0], p.point.fleet_cost_usd, 1e-9);
   }
   // The cheapest fleet and the fastest field are the joint search's own optima.
-  for (auto [objective, index] : {std::pair{JointObjective::kMinFleetCost, 0}, std::pair{JointObjective::kMinFieldTime, 1}}) {
+  for (auto [objective, index] :
+       {std::pair{JointObjective::kMinFleetCost, 0}, std::pair{JointObjective::kMinFieldTime, 1}}) {
     CoupledJobOptions co;
     co.joint_objective = objective;
     co.max_drones = 2;
@@ -317,7 +319,8 @@ TEST(ParetoJob, CoupledFrontHoldsTheJointSearchsOptima) {
     ASSERT_TRUE(c && c->status == CoupledStatus::kDesign);
     ASSERT_TRUE(c->report.joint && c->report.joint->best);
     const double best = index == 0 ? front.points.front().values[0] : front.points.back().values[1];
-    const double joint = index == 0 ? c->report.joint->best->fleet_cost_usd : c->report.joint->best->field_time_s / 3600;
+    const double joint =
+        index == 0 ? c->report.joint->best->fleet_cost_usd : c->report.joint->best->field_time_s / 3600;
     EXPECT_NEAR(best, joint, 1e-9 * joint) << to_string(objective);
   }
 }

@@ -12,10 +12,12 @@ namespace heliodrone {
 namespace {
 
 TEST(Atmosphere, IsaDensityMatchesTheTabulatedCheckValues) {
-  struct Row { double altitude_m, delta_k, density; };
+  struct Row {
+    double altitude_m, delta_k, density;
+  };
   // Rounded to 4 decimals in the note, hence the 6e-5 tolerance.
-  const Row rows[] = {{0, 0, 1.2250},    {1000, 0, 1.1116},  {2000, 0, 1.0065}, {3000, 0, 0.9091},
-                      {0, 20, 1.1455},   {1000, 20, 1.0379}, {2000, 20, 0.9383}};
+  const Row rows[] = {{0, 0, 1.2250},  {1000, 0, 1.1116},  {2000, 0, 1.0065}, {3000, 0, 0.9091},
+                      {0, 20, 1.1455}, {1000, 20, 1.0379}, {2000, 20, 0.9383}};
   for (const auto& r : rows) {
     EXPECT_NEAR(isa_density_kg_m3(r.altitude_m, r.delta_k), r.density, 6e-5) << r.altitude_m << " m ISA+" << r.delta_k;
   }

@@ -80,7 +80,8 @@ TEST(BatteryModel, TimeFallsWithPowerAndResistanceAndItsDerivativeIsExact) {
     EXPECT_LT(d->time_s, last);
     last = d->time_s;
     const double h = 1e-3 * p;
-    const double fd = (constant_power_discharge(b, p + h)->time_s - constant_power_discharge(b, p - h)->time_s) / (2 * h);
+    const double fd =
+        (constant_power_discharge(b, p + h)->time_s - constant_power_discharge(b, p - h)->time_s) / (2 * h);
     EXPECT_NEAR(d->dtime_s_per_w, fd, 1e-5 * std::abs(fd)) << p;
   }
   auto r1 = constant_power_discharge(b, 2000.0);
@@ -99,7 +100,8 @@ TEST(BatteryModel, CutOffVoltageEndsTheFlightFirstUnderHeavyLoadWithExactDerivat
   EXPECT_GT(d->end_soc, 0.2);
   EXPECT_NEAR(d->end_voltage_v, 12 * 3.5, 1e-6);
   const double h = 1.0;
-  const double fd = (constant_power_discharge(b, 1000 + h)->time_s - constant_power_discharge(b, 1000 - h)->time_s) / (2 * h);
+  const double fd =
+      (constant_power_discharge(b, 1000 + h)->time_s - constant_power_discharge(b, 1000 - h)->time_s) / (2 * h);
   EXPECT_NEAR(d->dtime_s_per_w, fd, 1e-4 * std::abs(fd));
 }
 
@@ -129,7 +131,8 @@ TEST(BatteryModel, ClosedFormTimeEqualsABruteForceIntegralOfTheCurrent) {
       for (int k = 0; k < n; ++k) t_h += step / *pack_current_a(b, lo + (k + 0.5) * step, power);
       EXPECT_NEAR(d->time_s, 3600 * b.capacity_ah * t_h, 1e-8 * d->time_s) << "r " << r_cell << " P " << power;
       const double h = 1e-3 * power;
-      const double fd = (constant_power_discharge(b, power + h)->time_s - constant_power_discharge(b, power - h)->time_s) / (2 * h);
+      const double fd =
+          (constant_power_discharge(b, power + h)->time_s - constant_power_discharge(b, power - h)->time_s) / (2 * h);
       EXPECT_NEAR(d->dtime_s_per_w, fd, 1e-5 * std::abs(fd)) << "r " << r_cell << " P " << power;
     }
   }

@@ -28,7 +28,8 @@ TEST(ForwardFlight, GlauertInflowReducesToLevelFlightAndToTheFarField) {
   EXPECT_NEAR(induced_velocity_m_s(t, a, rho, 200.0, 0.0), t / (2 * rho * a * 200.0), 1e-4 * t / (2 * rho * a * 200.0));
   // Axial inflow (tilt 90 deg) is the climb solution.
   const double vc = 3.0;
-  EXPECT_NEAR(induced_velocity_m_s(t, a, rho, vc, std::numbers::pi / 2), -vc / 2 + std::sqrt(vc * vc / 4 + vh * vh), 1e-9);
+  EXPECT_NEAR(induced_velocity_m_s(t, a, rho, vc, std::numbers::pi / 2), -vc / 2 + std::sqrt(vc * vc / 4 + vh * vh),
+              1e-9);
 }
 
 TEST(ForwardFlight, PowerTendsToHoverPowerAsSpeedTendsToZero) {

@@ -95,7 +95,8 @@ TEST(MotorPropulsion, DerivativesMatchFiniteDifferences) {
     const auto a = motor_rotor_power(mp, t + h, w);
     const auto b = motor_rotor_power(mp, t - h, w);
     EXPECT_NEAR(p.dpower_w_per_n, (a.battery_power_w - b.battery_power_w) / (2 * h), 1e-6 * p.dpower_w_per_n);
-    EXPECT_NEAR(p.d2power_w_per_n2, (a.dpower_w_per_n - b.dpower_w_per_n) / (2 * h), 1e-5 * std::abs(p.d2power_w_per_n2));
+    EXPECT_NEAR(p.d2power_w_per_n2, (a.dpower_w_per_n - b.dpower_w_per_n) / (2 * h),
+                1e-5 * std::abs(p.d2power_w_per_n2));
     EXPECT_GT(p.dpower_w_per_n, 0);
     // Same value as the templated state, through the ESC and the calibration.
     const auto s = motor_point_at_thrust(t, 1.1, mp.propeller, mp.motor);
@@ -106,12 +107,14 @@ TEST(MotorPropulsion, DerivativesMatchFiniteDifferences) {
   }
   const auto m0 = motor_max_thrust(mp, w);
   const double hv = 1e-3, hr = 1e-6;
-  EXPECT_NEAR(m0.dthrust_n_per_v,
-              (motor_max_thrust(mp, {1.1, 46.0 + hv}).thrust_n - motor_max_thrust(mp, {1.1, 46.0 - hv}).thrust_n) / (2 * hv),
-              1e-6 * m0.dthrust_n_per_v);
-  EXPECT_NEAR(m0.dthrust_n_per_kg_m3,
-              (motor_max_thrust(mp, {1.1 + hr, 46.0}).thrust_n - motor_max_thrust(mp, {1.1 - hr, 46.0}).thrust_n) / (2 * hr),
-              1e-5 * std::abs(m0.dthrust_n_per_kg_m3));
+  EXPECT_NEAR(
+      m0.dthrust_n_per_v,
+      (motor_max_thrust(mp, {1.1, 46.0 + hv}).thrust_n - motor_max_thrust(mp, {1.1, 46.0 - hv}).thrust_n) / (2 * hv),
+      1e-6 * m0.dthrust_n_per_v);
+  EXPECT_NEAR(
+      m0.dthrust_n_per_kg_m3,
+      (motor_max_thrust(mp, {1.1 + hr, 46.0}).thrust_n - motor_max_thrust(mp, {1.1 - hr, 46.0}).thrust_n) / (2 * hr),
+      1e-5 * std::abs(m0.dthrust_n_per_kg_m3));
   EXPECT_GT(m0.dthrust_n_per_v, 0);
 }
 

@@ -71,7 +71,10 @@ Dual operator*(double a, Dual b) { return Dual(a) * b; }
 Dual operator*(Dual a, double b) { return a * Dual(b); }
 Dual operator/(Dual a, double b) { return a / Dual(b); }
 Dual operator+(double a, Dual b) { return Dual(a) + b; }
-Dual sqrt(Dual a) { const double s = std::sqrt(a.v); return {s, a.d / (2 * s)}; }
+Dual sqrt(Dual a) {
+  const double s = std::sqrt(a.v);
+  return {s, a.d / (2 * s)};
+}
 Dual atan(Dual a) { return {std::atan(a.v), a.d / (1 + a.v * a.v)}; }
 
 template <class F>
@@ -86,20 +89,20 @@ void expect_derivative_matches_finite_difference(F f, double x, const char* what
 TEST(Rotor, TemplatedFunctionsHaveDerivativesThatMatchFiniteDifferences) {
   const PhysicsConstants c;
   const Dual thrust(35.0), diameter(kD24), pitch(kP77);
-  expect_derivative_matches_finite_difference(
-      [&](Dual t) { return hover_shaft_power_w(t, disk_area_m2(diameter), c); }, 35.0, "power(thrust)");
-  expect_derivative_matches_finite_difference(
-      [&](Dual d) { return hover_shaft_power_w(thrust, disk_area_m2(d), c); }, kD24, "power(diameter)");
-  expect_derivative_matches_finite_difference([&](Dual t) { return hover_omega_rad_s(t, diameter, pitch, c); },
-                                              35.0, "omega(thrust)");
-  expect_derivative_matches_finite_difference([&](Dual d) { return hover_omega_rad_s(thrust, d, pitch, c); },
-                                              kD24, "omega(diameter)");
-  expect_derivative_matches_finite_difference([&](Dual p) { return hover_omega_rad_s(thrust, diameter, p, c); },
-                                              kP77, "omega(pitch)");
+  expect_derivative_matches_finite_difference([&](Dual t) { return hover_shaft_power_w(t, disk_area_m2(diameter), c); },
+                                              35.0, "power(thrust)");
+  expect_derivative_matches_finite_difference([&](Dual d) { return hover_shaft_power_w(thrust, disk_area_m2(d), c); },
+                                              kD24, "power(diameter)");
+  expect_derivative_matches_finite_difference([&](Dual t) { return hover_omega_rad_s(t, diameter, pitch, c); }, 35.0,
+                                              "omega(thrust)");
+  expect_derivative_matches_finite_difference([&](Dual d) { return hover_omega_rad_s(thrust, d, pitch, c); }, kD24,
+                                              "omega(diameter)");
+  expect_derivative_matches_finite_difference([&](Dual p) { return hover_omega_rad_s(thrust, diameter, p, c); }, kP77,
+                                              "omega(pitch)");
   expect_derivative_matches_finite_difference([&](Dual d) { return hover_torque_nm(thrust, d, pitch, c); }, kD24,
                                               "torque(diameter)");
-  expect_derivative_matches_finite_difference([&](Dual p) { return hover_torque_nm(thrust, diameter, p, c); },
-                                              kP77, "torque(pitch)");
+  expect_derivative_matches_finite_difference([&](Dual p) { return hover_torque_nm(thrust, diameter, p, c); }, kP77,
+                                              "torque(pitch)");
 }
 
 HoverInput hand_input() {
@@ -126,8 +129,8 @@ TEST(Sizing, CurrentsAndFlightTimeMatchHandValues) {
   EXPECT_NEAR(r->rotor.electrical_power_w, 354.81695210165964, 1e-9);
   EXPECT_NEAR(r->rotor.current_a, 7.991372795082425, 1e-11);
   EXPECT_NEAR(r->battery_current_a, 35.51721242258856, 1e-10);  // 4 x 7.99 / 0.9
-  EXPECT_NEAR(r->flight_time_s, 1013.5930593782861, 1e-7);       // 10 Ah / 35.5 A
-  EXPECT_NEAR(r->battery_max_current_a, 250.0, 1e-12);            // 25 C x 10 Ah
+  EXPECT_NEAR(r->flight_time_s, 1013.5930593782861, 1e-7);      // 10 Ah / 35.5 A
+  EXPECT_NEAR(r->battery_max_current_a, 250.0, 1e-12);          // 25 C x 10 Ah
   EXPECT_FALSE(r->thrust_to_weight.has_value());
   EXPECT_TRUE(meets(Constraint::kBatteryCurrent, r->battery_current_margin, ConstraintLimits{}));
 }

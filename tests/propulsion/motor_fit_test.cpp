@@ -154,8 +154,8 @@ Combination momentum_table(double d_m) {
   c.cells = 12;
   PhysicsConstants k;
   for (double g : {2000.0, 4000.0, 6000.0, 8000.0, 10000.0}) {
-    c.points.push_back({g / 100, g, hover_shaft_power_w(g * kNPerG, disk_area_m2(d_m), k), std::nullopt, std::nullopt,
-                        std::nullopt});
+    c.points.push_back(
+        {g / 100, g, hover_shaft_power_w(g * kNPerG, disk_area_m2(d_m), k), std::nullopt, std::nullopt, std::nullopt});
   }
   c.max_thrust_g = 10000;
   return c;
@@ -184,9 +184,11 @@ TEST(DataPropulsion, PowerAtHasTheCurvesDerivativesAndCountsTheEscOnce) {
     const double t = g * kNPerG, h = 1e-5 * t;
     auto p = model->power_at(t, {1.225, 44.4});
     const double fd = (model->power_at(t + h, {1.225, 44.4})->battery_power_w -
-                       model->power_at(t - h, {1.225, 44.4})->battery_power_w) / (2 * h);
+                       model->power_at(t - h, {1.225, 44.4})->battery_power_w) /
+                      (2 * h);
     const double fd2 = (model->power_at(t + h, {1.225, 44.4})->dpower_w_per_n -
-                        model->power_at(t - h, {1.225, 44.4})->dpower_w_per_n) / (2 * h);
+                        model->power_at(t - h, {1.225, 44.4})->dpower_w_per_n) /
+                       (2 * h);
     EXPECT_NEAR(p->dpower_w_per_n, fd, 1e-6 * fd);
     EXPECT_NEAR(p->d2power_w_per_n2, fd2, 1e-4 * std::abs(fd2));
     EXPECT_TRUE(p->from_table);

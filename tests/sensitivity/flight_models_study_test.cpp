@@ -30,8 +30,8 @@ const Catalog& shipped() {
 // thesis-40min flown under `propulsion` with the lipo battery (the default physics for new
 // formulations).
 bnb::Problem under(const std::string& propulsion, std::vector<Override> overrides = {}) {
-  overrides.insert(overrides.begin(), {{"physics.propulsion", "\"" + propulsion + "\""},
-                                       {"design.batteries.model", "\"lipo\""}});
+  overrides.insert(overrides.begin(),
+                   {{"physics.propulsion", "\"" + propulsion + "\""}, {"design.batteries.model", "\"lipo\""}});
   auto f = load_formulation(kSource + "/formulations/thesis-40min.toml", overrides);
   if (!f) throw HeliodroneError(f.error());
   auto p = bnb::Problem::build(*f, shipped());
@@ -45,12 +45,9 @@ bnb::Problem under(const std::string& propulsion, std::vector<Override> override
 // flight before its usable share: a corner of the range in speed, which the study flags as not
 // stationary rather than report derivatives through it.)
 std::vector<Override> range_binding(const std::string& wind_m_s = "0") {
-  return {{"design.batteries.capacity_step_mAh", "0"},
-          {"design.required_flight_time_min", "25"},
-          {"design.constraints.min_range_km", "30"},
-          {"design.flight.cruise_speed_max_m_s", "15"},
-          {"design.flight.wind_m_s", wind_m_s},
-          {"design.flight.frontal_area_m2", "0.2"},
+  return {{"design.batteries.capacity_step_mAh", "0"}, {"design.required_flight_time_min", "25"},
+          {"design.constraints.min_range_km", "30"},   {"design.flight.cruise_speed_max_m_s", "15"},
+          {"design.flight.wind_m_s", wind_m_s},        {"design.flight.frontal_area_m2", "0.2"},
           {"design.flight.drag_coefficient", "0.8"}};
 }
 
@@ -109,7 +106,8 @@ Outputs leaf_resolve(const bnb::Problem& base, const bnb::Leaf& leaf, const std:
   auto variables = [&](double cap_ah) {
     std::vector<double> x{cap_ah};
     if (nlp.speed_index() > 0) {
-      const double mass = props.mass_fixed_kg + props.battery_intercept_kg + props.battery_slope_kg_per_mAh * cap_ah * 1000;
+      const double mass =
+          props.mass_fixed_kg + props.battery_intercept_kg + props.battery_slope_kg_per_mAh * cap_ah * 1000;
       x.push_back(cruise_range(fl, mass).speed_m_s);
     }
     return x;
@@ -124,7 +122,9 @@ Outputs leaf_resolve(const bnb::Problem& base, const bnb::Leaf& leaf, const std:
   const auto g0 = rows(c);
   int binding = -1;
   for (int i = 0; i < m; ++i) {
-    if (g0[static_cast<std::size_t>(i)] > -1e-5 && (binding < 0 || g0[static_cast<std::size_t>(i)] > g0[static_cast<std::size_t>(binding)])) binding = i;
+    if (g0[static_cast<std::size_t>(i)] > -1e-5 &&
+        (binding < 0 || g0[static_cast<std::size_t>(i)] > g0[static_cast<std::size_t>(binding)]))
+      binding = i;
   }
   const double cap_lo = setup.capacity_min_mAh / 1000.0, cap_hi = setup.capacity_max_mAh / 1000.0;
   if (binding >= 0 && (rows(std::max(lo_c, cap_lo))[static_cast<std::size_t>(binding)] > 0) !=
@@ -255,10 +255,14 @@ TEST(SensitivityFlightModels, DerivativesEqualFiniteDifferencesOfReSolvesUnderDa
       {"motor", {}},
       {"data", {{"design.objective", "\"min-cost\""}}},
       {"data", {{"design.batteries.max_discharge_c", "2"}}},
-      {"data", {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
-                {"design.constraints.thrust_to_weight", "2.2"}}},  // the thrust ratio binds
-      {"motor", {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
-                 {"design.constraints.thrust_to_weight", "3.2"}}},  // an interior optimum
+      {"data",
+       {{"design.objective", "\"max-flight-time\""},
+        {"design.required_flight_time_min", "1"},
+        {"design.constraints.thrust_to_weight", "2.2"}}},  // the thrust ratio binds
+      {"motor",
+       {{"design.objective", "\"max-flight-time\""},
+        {"design.required_flight_time_min", "1"},
+        {"design.constraints.thrust_to_weight", "3.2"}}},  // an interior optimum
       {"data", range_binding()},  // the range binds: the cruise speed is a variable of the KKT system
   };
   int checked = 0;
@@ -333,13 +337,15 @@ TEST(SensitivityFlightModels, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveT
     int sign;
   };
   const std::vector<Case> cases = {
-      {"data", {}, "min_flight_time_min", +1},   // min-mass, ">=": mass rises
+      {"data", {}, "min_flight_time_min", +1},  // min-mass, ">=": mass rises
       {"motor", {}, "min_flight_time_min", +1},
       {"data", {{"design.batteries.max_discharge_c", "2"}}, "battery_current", +1},
       {"motor",
-       {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
+       {{"design.objective", "\"max-flight-time\""},
+        {"design.required_flight_time_min", "1"},
         {"design.constraints.thrust_to_weight", "3.3"}},
-       "thrust_to_weight", -1},  // max, ">=": time falls
+       "thrust_to_weight",
+       -1},                                           // max, ">=": time falls
       {"data", range_binding(), "min_range_km", +1},  // min-mass, ">=": mass rises
       {"motor", range_binding("3"), "min_range_km", +1},
   };
@@ -352,8 +358,8 @@ TEST(SensitivityFlightModels, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveT
       if (!cs.has_limit) continue;
       ASSERT_TRUE(cs.multiplier) << cs.name << ": " << cs.multiplier_note;
       const auto con = *constraint_by_key(cs.name);
-      const bool requirement = con == Constraint::kMinFlightTime &&
-                               objective_def(p.parameters().objective).needs_flight_time;
+      const bool requirement =
+          con == Constraint::kMinFlightTime && objective_def(p.parameters().objective).needs_flight_time;
       const std::string path = requirement ? "design.required_flight_time_min" : "design.constraints." + cs.name;
       const double h = 1e-5 * std::abs(cs.limit);
       const Outputs up = leaf_resolve(p, r.design.point.leaf, path, cs.limit + h);

@@ -19,7 +19,8 @@ namespace {
 // nu = 2 (sum a - B) / sum (1 / w).
 class Budget final : public nlp::NlpProblem {
  public:
-  Budget(std::vector<double> w, std::vector<double> a, double budget) : w_(std::move(w)), a_(std::move(a)), b_(budget) {}
+  Budget(std::vector<double> w, std::vector<double> a, double budget)
+      : w_(std::move(w)), a_(std::move(a)), b_(budget) {}
   int num_variables() const override { return static_cast<int>(w_.size()); }
   int num_constraints() const override { return 1; }
   void bounds(std::span<double> xl, std::span<double> xu, std::span<double> gl, std::span<double> gu) const override {
@@ -46,7 +47,8 @@ class Budget final : public nlp::NlpProblem {
     return true;
   }
   bool has_hessian() const override { return true; }
-  bool lagrangian_hessian(std::span<const double>, double s, std::span<const double>, std::span<double> h) const override {
+  bool lagrangian_hessian(std::span<const double>, double s, std::span<const double>,
+                          std::span<double> h) const override {
     std::fill(h.begin(), h.end(), 0.0);
     for (std::size_t i = 0; i < w_.size(); ++i) h[i * (i + 1) / 2 + i] = 2 * s * w_[i];
     return true;
@@ -61,7 +63,8 @@ class Budget final : public nlp::NlpProblem {
 class Family final : public ParametricNlp {
  public:
   using Make = std::function<std::unique_ptr<nlp::NlpProblem>(std::span<const double>)>;
-  using Outputs = std::function<bool(std::span<const double>, std::span<const double>, std::span<double>, std::span<double>)>;
+  using Outputs =
+      std::function<bool(std::span<const double>, std::span<const double>, std::span<double>, std::span<double>)>;
   Family(std::vector<double> p0, Make make, int outputs = 0, Outputs q = {})
       : p0_(std::move(p0)), make_(std::move(make)), nq_(outputs), q_(std::move(q)) {}
   int num_parameters() const override { return static_cast<int>(p0_.size()); }
@@ -198,7 +201,8 @@ class OneVariable final : public nlp::NlpProblem {
     return true;
   }
   bool has_hessian() const override { return true; }
-  bool lagrangian_hessian(std::span<const double>, double s, std::span<const double>, std::span<double> h) const override {
+  bool lagrangian_hessian(std::span<const double>, double s, std::span<const double>,
+                          std::span<double> h) const override {
     h[0] = 2 * s * curv_;
     return true;
   }
@@ -209,9 +213,8 @@ class OneVariable final : public nlp::NlpProblem {
 };
 
 Family one_variable(double target, double curvature, std::vector<std::pair<double, double>> rows) {
-  return Family({target}, [=](std::span<const double> p) {
-    return std::make_unique<OneVariable>(p[0], curvature, rows);
-  });
+  return Family({target},
+                [=](std::span<const double> p) { return std::make_unique<OneVariable>(p[0], curvature, rows); });
 }
 
 TEST(KktSensitivity, FlagsDependentActiveConstraints) {
@@ -302,7 +305,9 @@ class KinkedFamily final : public ParametricNlp {
   explicit KinkedFamily(double p0) : p0_(p0) {}
   int num_parameters() const override { return 1; }
   std::vector<double> parameter_values() const override { return {p0_}; }
-  std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override { return std::make_unique<Kinked>(p[0]); }
+  std::unique_ptr<nlp::NlpProblem> at(std::span<const double> p) const override {
+    return std::make_unique<Kinked>(p[0]);
+  }
   double parameter_step(int) const override { return 1e-4; }
   bool parameter_allowed(int, double) const override { return true; }
   bool twice_differentiable() const override { return false; }

@@ -97,7 +97,8 @@ TEST(SiteAir, BothSidesOfTheThrustRatioMoveAtTheOptimum) {
   // side) rises as well, so the thrust ratio falls by more than the density alone.
   const bnb::RelaxedSolution own = site.solve_leaf(s0.best->leaf);
   ASSERT_TRUE(own.feasible);
-  const bnb::DesignCheck c2 = bnb::check_design(site, bnb::DesignPoint{s0.best->leaf, own.capacity_mAh, 0, own.objective});
+  const bnb::DesignCheck c2 =
+      bnb::check_design(site, bnb::DesignPoint{s0.best->leaf, own.capacity_mAh, 0, own.objective});
   EXPECT_GT(own.capacity_mAh, s0.best->capacity_mAh);
   EXPECT_GT(c2.auw_kg, c0.auw_kg);
   EXPECT_LT(thrust_ratio(c2) / thrust_ratio(c0), share * (1 - 1e-3));

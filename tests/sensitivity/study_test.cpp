@@ -137,7 +137,8 @@ TEST(SensitivityStudy, DerivativesEqualFiniteDifferencesOfReSolvesOnTheThesisFor
       {},
       {{"design.objective", "\"min-cost\""}},
       {{"design.batteries.max_discharge_c", "1.6"}},
-      {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
+      {{"design.objective", "\"max-flight-time\""},
+       {"design.required_flight_time_min", "1"},
        {"design.constraints.thrust_to_weight", "3.2"}},
       {{"design.objective", "\"max-payload\""}},
       {{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"}},
@@ -146,8 +147,9 @@ TEST(SensitivityStudy, DerivativesEqualFiniteDifferencesOfReSolvesOnTheThesisFor
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const bnb::Problem p = thesis_40min(cases[i]);
     std::vector<std::string> params = default_parameters(p);
-    params.insert(params.end(), {"physics.gravity_m_s2", "physics.cell_voltage_nominal_v", "design.batteries.capacity_max_mAh",
-                                 "physics.motor_current_share", "prices.battery_usd_per_mAh"});
+    params.insert(params.end(),
+                  {"physics.gravity_m_s2", "physics.cell_voltage_nominal_v", "design.batteries.capacity_max_mAh",
+                   "physics.motor_current_share", "prices.battery_usd_per_mAh"});
     const SensitivityReport r = study(p, params);
     ASSERT_TRUE(r.validity.valid()) << i << ": " << r.validity.why;
     checked += check_derivatives(p, r, "case " + std::to_string(i));
@@ -164,8 +166,9 @@ TEST(SensitivityStudy, AnOwnBatteryLinesMassPerMahIsStudiedToo) {
   const std::string families = "families = [\"thesis-12s\"]";
   ASSERT_NE(body.find(families), std::string::npos);
   body.replace(body.find(families), families.size(), "families = [\"mine\"]");
-  body += "\n[design.batteries.lines.mine]\ncells = 12\nintercept_g = 1256.4\nslope_g_per_mAh = 0.2183\n"
-          "max_discharge_c = 25\n";
+  body +=
+      "\n[design.batteries.lines.mine]\ncells = 12\nintercept_g = 1256.4\nslope_g_per_mAh = 0.2183\n"
+      "max_discharge_c = 25\n";
   auto f = parse_formulation(body, kSource + "/formulations/own-line.toml", {});
   ASSERT_TRUE(f) << f.error().to_string();
   auto p = bnb::Problem::build(*f, shipped());
@@ -202,8 +205,9 @@ TEST(SensitivityStudy, WithAContinuousCapacityTheDerivativeIsThatOfTheOptimumIts
   // Capacity step 0: the design is the continuous optimum, so d_objective is the derivative of
   // the branch-and-bound's own optimum (where the choice does not change).
   const bnb::Problem p = thesis_40min({{"design.batteries.capacity_step_mAh", "0"}});
-  const SensitivityReport r = study(p, {"design.payload.water_g", "physics.air_density_kg_m3", "physics.figure_of_merit",
-                                        "design.required_flight_time_min"},
+  const SensitivityReport r = study(p,
+                                    {"design.payload.water_g", "physics.air_density_kg_m3", "physics.figure_of_merit",
+                                     "design.required_flight_time_min"},
                                     true);
   EXPECT_NEAR(r.objective_value, r.continuous_objective, 1e-9 * r.objective_value);
   bnb::SolverOptions so;
@@ -233,14 +237,18 @@ TEST(SensitivityStudy, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveTheState
     int sign;             // of its multiplier
   };
   const std::vector<Case> cases = {
-      {{}, "min_flight_time_min", +1},                                     // min-mass, ">=": mass rises
+      {{}, "min_flight_time_min", +1},                                         // min-mass, ">=": mass rises
       {{{"design.batteries.max_discharge_c", "1.6"}}, "battery_current", +1},  // min-mass, ">="
-      {{{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
+      {{{"design.objective", "\"max-flight-time\""},
+        {"design.required_flight_time_min", "1"},
         {"design.constraints.thrust_to_weight", "3.2"}},
-       "thrust_to_weight", -1},                                            // max, ">=": time falls
-      {{{"design.objective", "\"max-flight-time\""}, {"design.required_flight_time_min", "1"},
+       "thrust_to_weight",
+       -1},  // max, ">=": time falls
+      {{{"design.objective", "\"max-flight-time\""},
+        {"design.required_flight_time_min", "1"},
         {"design.constraints.max_auw_g", "14000"}},
-       "max_auw_g", +1},                                                   // max, "<=": more time
+       "max_auw_g",
+       +1},                                                                    // max, "<=": more time
       {{{"design.objective", "\"max-payload\""}}, "min_flight_time_min", -1},  // max, ">=": less payload
   };
   for (const auto& c : cases) {
@@ -255,8 +263,8 @@ TEST(SensitivityStudy, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveTheState
       }
       ASSERT_TRUE(cs.multiplier) << cs.name << ": " << cs.multiplier_note;
       const auto con = *constraint_by_key(cs.name);
-      const bool requirement = con == Constraint::kMinFlightTime &&
-                               objective_def(p.parameters().objective).needs_flight_time;
+      const bool requirement =
+          con == Constraint::kMinFlightTime && objective_def(p.parameters().objective).needs_flight_time;
       const std::string path = requirement ? "design.required_flight_time_min" : "design.constraints." + cs.name;
       const double h = 1e-5 * std::abs(cs.limit);
       const Outputs up = continuous_resolve(p, r.design.point.leaf, path, cs.limit + h);
@@ -280,9 +288,10 @@ TEST(SensitivityStudy, ShadowPricesEqualReSolvesWithTheLimitMovedAndHaveTheState
 
 TEST(SensitivityStudy, EveryRangeEndHoldsAgainstEnumerationInsideAndOutside) {
   const bnb::Problem p = thesis_40min();
-  const SensitivityReport r = study(p, {"design.payload.water_g", "physics.air_density_kg_m3", "physics.altitude_m",
-                                        "physics.figure_of_merit", "design.constraints.thrust_to_weight",
-                                        "design.constraints.esc_current_hover", "design.required_flight_time_min"},
+  const SensitivityReport r = study(p,
+                                    {"design.payload.water_g", "physics.air_density_kg_m3", "physics.altitude_m",
+                                     "physics.figure_of_merit", "design.constraints.thrust_to_weight",
+                                     "design.constraints.esc_current_hover", "design.required_flight_time_min"},
                                     true);
   bnb::SolverOptions en;
   en.solver = bnb::SolverKind::kEnumerate;
@@ -352,8 +361,8 @@ void expect_ranges_are_first_switches(const bnb::Problem& p, const SensitivityRe
     const bnb::Summary s = bnb::solve(q, en);
     const auto own = q.solve_leaf(chosen);
     if (!own.feasible || !s.best) return false;
-    return to_score(q.setup().objective, own.objective) >= to_score(q.setup().objective, s.objective) -
-                                                               1e-12 * std::abs(own.objective);
+    return to_score(q.setup().objective, own.objective) >=
+           to_score(q.setup().objective, s.objective) - 1e-12 * std::abs(own.objective);
   };
   for (const auto& ps : r.parameters) {
     for (const RangeEnd* e : {&ps.range.low, &ps.range.high}) {

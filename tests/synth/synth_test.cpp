@@ -98,8 +98,8 @@ TEST(Synth, SameSeedSameFilesOtherSeedOtherFiles) {
   ASSERT_TRUE(write_catalog(synthesize_catalog(o), b));
   o.seed = 8;
   ASSERT_TRUE(write_catalog(synthesize_catalog(o), d));
-  for (const char* f : {"motors.csv", "propellers.csv", "combinations.csv", "combination_points.csv", "batteries.csv",
-                        "escs.csv"}) {
+  for (const char* f :
+       {"motors.csv", "propellers.csv", "combinations.csv", "combination_points.csv", "batteries.csv", "escs.csv"}) {
     EXPECT_EQ(slurp(a + "/" + f), slurp(b + "/" + f)) << f;
     EXPECT_NE(slurp(a + "/" + f), slurp(d + "/" + f)) << f;
   }
@@ -200,7 +200,8 @@ TEST(Synth, RefusesBadOptions) {
 TEST(Synth, CliWritesACatalogueThatChecks) {
   std::string dir = temp_dir("cli");
   std::string bin = HELIODRONE_BINARY;
-  int status = std::system((bin + " catalog synth --motors 5 --propellers 4 --seed 9 --out " + dir + " > /dev/null").c_str());
+  int status =
+      std::system((bin + " catalog synth --motors 5 --propellers 4 --seed 9 --out " + dir + " > /dev/null").c_str());
   ASSERT_EQ(WEXITSTATUS(status), 0);
   auto c = load_catalog(dir);
   ASSERT_TRUE(c) << c.error().to_string();

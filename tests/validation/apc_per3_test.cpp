@@ -46,9 +46,11 @@ TEST(MomentumPropulsion, PowerAtIsTheThesisBatteryPowerWithExactDerivatives) {
   auto p = m.power_at(t, {1.225, 44.4});
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->battery_power_w, m.at_thrust(t)->electrical_power_w / 0.9, 1e-9);
-  const double fd = (m.power_at(t + h, {1.225, 44.4})->battery_power_w - m.power_at(t - h, {1.225, 44.4})->battery_power_w) / (2 * h);
+  const double fd =
+      (m.power_at(t + h, {1.225, 44.4})->battery_power_w - m.power_at(t - h, {1.225, 44.4})->battery_power_w) / (2 * h);
   EXPECT_NEAR(p->dpower_w_per_n, fd, 1e-7 * fd);
-  const double fd2 = (m.power_at(t + h, {1.225, 44.4})->dpower_w_per_n - m.power_at(t - h, {1.225, 44.4})->dpower_w_per_n) / (2 * h);
+  const double fd2 =
+      (m.power_at(t + h, {1.225, 44.4})->dpower_w_per_n - m.power_at(t - h, {1.225, 44.4})->dpower_w_per_n) / (2 * h);
   EXPECT_NEAR(p->d2power_w_per_n2, fd2, 1e-5 * fd2);
   EXPECT_NEAR(m.max_thrust_at({1.0, 44.4})->thrust_n, 60.0 / 1.225, 1e-12);
 }
