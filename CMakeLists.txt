@@ -17,6 +17,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 option(HELIODRONE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HELIODRONE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(HELIODRONE_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
 option(HELIODRONE_PCH "Precompile the heavy third-party headers of the library and the tests" ON)
 option(HELIODRONE_SANITIZE "Build with AddressSanitizer and UBSan (float-cast-overflow included); scripts/sanitize.sh" OFF)
 

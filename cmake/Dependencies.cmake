@@ -44,9 +44,11 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # OpenSSL::Crypto
 # Boost.Math (header-only): quantiles of the batch study's distributions.
 find_package(Boost 1.74 REQUIRED)                 # Boost::headers
 
-# pybind11 for the Python module (src/python/): optional, built when found.
-set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 CONFIG QUIET)
+# pybind11 for the Python module (src/python/): optional, built when found (and wanted).
+if(HELIODRONE_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
 
 if(HELIODRONE_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)

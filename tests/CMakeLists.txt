@@ -44,7 +44,8 @@ add_test(NAME Fuzz.MutatedFormulationsCataloguesAndLayouts
          COMMAND heliodrone_fuzz --program $<TARGET_FILE:heliodrone> --source ${PROJECT_SOURCE_DIR}
                  --cases ${HELIODRONE_FUZZ_CASES} --seed 1 --jobs 2 --timeout-s ${fuzz_timeout_s}
                  --out ${PROJECT_BINARY_DIR}/fuzz-failures)
-set_tests_properties(Fuzz.MutatedFormulationsCataloguesAndLayouts PROPERTIES TIMEOUT 900)
+# COST: started first, so its minute or more does not run alone at the end of a parallel ctest.
+set_tests_properties(Fuzz.MutatedFormulationsCataloguesAndLayouts PROPERTIES TIMEOUT 900 COST 10000)
 
 if(HELIODRONE_SANITIZE)
   add_subdirectory(sanitize)
