@@ -11,6 +11,7 @@
 
 #include "core/units.hpp"
 #include "formulation/formulation.hpp"
+#include "formulation/sections.hpp"
 #include "physics/battery_model.hpp"
 #include "physics/rotor.hpp"
 #include "propulsion/flight_energy.hpp"
@@ -290,10 +291,7 @@ double Problem::frame_mass_kg(int rotors, double diameter_m) const {
 }
 
 Expected<Problem> Problem::build(const Formulation& f, const Catalog& catalog) {
-  if (!f.design) {
-    return Error{ErrorCode::kInvalidInput, "the formulation has no [design] section",
-                 SourcePos{f.file, 0, 0, "design"}};
-  }
+  if (!f.design) return missing_section(f, Section::kDesign);
   return build(*f.design, design_parameters(*f.design, f.physics, f.prices), catalog, f.name);
 }
 

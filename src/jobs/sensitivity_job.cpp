@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/output_files.hpp"
+#include "formulation/sections.hpp"
 #include "jobs/coupled_job.hpp"
 #include "jobs/design_job.hpp"
 #include "jobs/reproduce.hpp"
@@ -49,9 +50,7 @@ Expected<SensitivityJobResult> run_sensitivity(const Formulation& f, const Catal
     r.file = f.file;
     r.catalog_dir = f.catalog_dir;
     r.catalog_source = f.catalog_source;
-    if (!f.design) {
-      throw_input_error(SourcePos{f.file, 0, 0, "design"}, "the formulation has no [design] section to study");
-    }
+    if (!f.design) throw HeliodroneError(missing_section(f, Section::kDesign));
     std::optional<bnb::Problem> problem;
     std::optional<bnb::Leaf> loop_leaf;
     if (f.field) {

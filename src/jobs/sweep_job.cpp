@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "formulation/sections.hpp"
+
 namespace heliodrone::jobs {
 
 const std::vector<std::string>& SweepJobResult::row_keys(bool curve) {
@@ -129,10 +131,7 @@ namespace {
 
 SweepJobResult sweep_unguarded(const Formulation& formulation, const Catalog* catalog, const SweepJobOptions& options) {
   Formulation f = formulation;
-  if (!f.sweep) {
-    throw HeliodroneError(
-        Error{ErrorCode::kInvalidInput, "has no [sweep] section to run", SourcePos{f.file, 0, 0, ""}});
-  }
+  if (!f.sweep) throw HeliodroneError(missing_section(f, Section::kSweep));
   if (!options.targets_min.empty()) {
     for (double t : options.targets_min) {
       if (!(std::isfinite(t) && t > 0)) {

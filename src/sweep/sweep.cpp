@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/units.hpp"
+#include "formulation/sections.hpp"
 #include "physics/sizing.hpp"
 #include "propulsion/propulsion_factory.hpp"
 
@@ -124,8 +125,7 @@ std::vector<SweepRow> curve_of(const SweepProblem& p, const SweepCase& c, std::v
 }  // namespace
 
 Expected<SweepProblem> build_sweep(const Formulation& f, const Catalog* catalog) {
-  if (!f.sweep)
-    return Error{ErrorCode::kInvalidInput, "the formulation has no [sweep] section", SourcePos{f.file, 0, 0, ""}};
+  if (!f.sweep) return missing_section(f, Section::kSweep);
   SweepProblem p;
   auto battery = resolve_battery_family(f.drone.battery, catalog);
   if (!battery) return battery.error();

@@ -124,7 +124,8 @@ TEST(SweepCli, BadFormulationsGiveTheirPositionAndExitTwo) {
   f = write("malformed.toml", "[drone\n" + sweep);
   expect_bad("sweep '" + f + "'", "heliodrone: " + f + ":1:7: not valid TOML:");
   f = write("nosweep.toml", "[drone]\nrotors = 4\n");
-  expect_bad("sweep '" + f + "'", "heliodrone: " + f + ": has no [sweep] section to run");
+  expect_bad("sweep '" + f + "'",
+             "heliodrone: " + f + ": the formulation has no [sweep] section (the sweep job needs one)");
 }
 
 TEST(SweepCli, FilesThatCannotBeReadExitOne) {
