@@ -9,8 +9,9 @@
 #include <heliodrone/config.hpp>
 
 #include "batch/provenance.hpp"
-#include "catalog/catalog_io.hpp"
+#include "formulation/sections.hpp"
 #include "jobs/coupled_job.hpp"
+#include "jobs/opening.hpp"
 #include "model/parameters.hpp"
 #include "nlp/nlp.hpp"
 
@@ -96,13 +97,8 @@ Expected<json> study_provenance(const Study& study, const Formulation& base, con
 }
 
 Expected<Formulation> CaseRunner::formulation_with(const std::vector<Override>& overrides) const {
-  auto f = load_formulation(study_.formulation_path, overrides);
-  if (!f) return f.error();
-  if (!study_.catalog_dir.empty()) {
-    f->catalog_dir = study_.catalog_dir;
-    f->catalog_source = "[study] catalog";
-  }
-  return f;
+  return jobs::open_formulation(study_.formulation_path, overrides, study_.catalog_dir, jobs::Needs::Requires::kNothing,
+                                "[study] catalog");
 }
 
 Expected<std::unique_ptr<CaseRunner>> CaseRunner::create(const Study& study, std::optional<double> time_limit) {
@@ -113,9 +109,11 @@ Expected<std::unique_ptr<CaseRunner>> CaseRunner::create(const Study& study, std
   r->base_ = std::move(*base);
   const Formulation& f = r->base_;
   const bool design = study.job == JobKind::kDesign;
+  // The sections the job needs, refused at the study's [study] keys.
   if (design && !f.design) {
-    return Error{ErrorCode::kInvalidInput, "the formulation has no [design] section (the design job needs one)",
-                 SourcePos{study.file, 0, 0, "study.formulation"}};
+    Error e = missing_section(f, Section::kDesign);
+    e.where = SourcePos{study.file, 0, 0, "study.formulation"};
+    return e;
   }
   if (design && f.field) {
     return Error{ErrorCode::kInvalidInput,
@@ -123,16 +121,14 @@ Expected<std::unique_ptr<CaseRunner>> CaseRunner::create(const Study& study, std
                  SourcePos{study.file, 0, 0, "study.job"}};
   }
   if (!design && !f.field) {
-    return Error{ErrorCode::kInvalidInput, "the coupled job needs a formulation with [field] and [path]",
-                 SourcePos{study.file, 0, 0, "study.job"}};
+    Error e = missing_section(f, Section::kField);
+    e.where = SourcePos{study.file, 0, 0, "study.job"};
+    return e;
   }
-  const bool needs_catalog =
-      design || f.coupled.value_or(CoupledSpec{}).sizing == CoupledSizing::kDesign || f.needs_catalog();
-  if (needs_catalog) {
-    auto c = load_catalog(f.catalog_dir);
-    if (!c) return c.error();
-    r->catalog_ = std::move(*c);
-  }
+  auto catalog = jobs::open_catalog(f, design ? jobs::CatalogUse::kAlways : jobs::CatalogUse::kIfNeeded);
+  if (!catalog) return catalog.error();
+  r->catalog_ = std::move(*catalog);
+  const bool needs_catalog = r->catalog_.has_value();
   const auto& so = r->study_.solver;
   r->design_options_.solver = so.solver;
   r->design_options_.nlp = so.nlp;
@@ -341,7 +337,7 @@ json CaseRunner::run_coupled(std::size_t case_id) {
   o.nlp = coupled_nlp_;
   o.joint = joint_;
   const Catalog* catalog = catalog_ ? &*catalog_ : nullptr;
-  if (!catalog && (f->coupled.value_or(CoupledSpec{}).sizing == CoupledSizing::kDesign || f->needs_catalog())) {
+  if (!catalog && jobs::uses_catalog(*f, jobs::CatalogUse::kIfNeeded)) {
     return {{"status", "error"}, {"message", "this case needs the catalogue, which the base formulation does not"}};
   }
   const auto ran = jobs::run_coupled(*f, catalog, o);

@@ -9,11 +9,11 @@
 
 #include <fmt/format.h>
 
-#include "catalog/catalog_io.hpp"
 #include "cli/command.hpp"
 #include "formulation/formulation.hpp"
 #include "jobs/coupled_job.hpp"
 #include "jobs/design_job.hpp"
+#include "jobs/opening.hpp"
 #include "report/coupled_report.hpp"
 
 namespace heliodrone::cli {
@@ -50,14 +50,9 @@ int run_coupled(const Formulation& f, const DesignArgs& args) {
   }
   const bool tty = isatty(fileno(stderr));
   if (tty) co.progress = [](const std::string& line) { std::cerr << "\r  " << line << "   " << std::flush; };
-  const CoupledSpec spec = f.coupled.value_or(CoupledSpec{});
-  std::optional<Catalog> catalog;
-  if (spec.sizing == CoupledSizing::kDesign || f.needs_catalog()) {
-    auto c = load_catalog(f.catalog_dir, f.catalog_source);
-    if (!c) return report_error(c.error());
-    catalog = std::move(*c);
-  }
-  const auto ran = jobs::run_coupled(f, catalog ? &*catalog : nullptr, co);
+  auto catalog = jobs::open_catalog(f, jobs::CatalogUse::kIfNeeded);
+  if (!catalog) return report_error(catalog.error());
+  const auto ran = jobs::run_coupled(f, *catalog ? &**catalog : nullptr, co);
   if (tty) std::cerr << "\n";
   if (!ran) return report_error(ran.error());
   const jobs::CoupledJobResult& result = *ran;
@@ -96,17 +91,10 @@ int run_design(DesignArgs args) {
     if (!o) return report_error(o.error());
     overrides.push_back(*o);
   }
-  auto f = load_formulation(args.formulation, overrides);
+  // [design], unless [field]/[path] make it the coupled job.
+  auto f = jobs::open_formulation(args.formulation, overrides, args.catalog_dir, jobs::Needs::Requires::kDesignOrField);
   if (!f) return report_error(f.error());
-  if (!args.catalog_dir.empty()) {
-    f->catalog_dir = args.catalog_dir;
-    f->catalog_source = "--catalog";
-  }
   if (f->field) return run_coupled(*f, args);
-  if (!f->design) {
-    return report_error(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section",
-                              SourcePos{args.formulation, 0, 0, "design"}});
-  }
   if (!args.out_dir.empty() || args.no_joint || !args.joint_objective.empty() || args.max_drones > 0 ||
       !args.drawing.empty()) {
     return report_error(Error{ErrorCode::kInvalidInput,
@@ -117,9 +105,9 @@ int run_design(DesignArgs args) {
   if (auto why = args.design.validate(); !why.empty()) {
     return report_error(Error{ErrorCode::kInvalidInput, why, SourcePos{"(options)", 0, 0, ""}});
   }
-  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
+  auto catalog = jobs::open_catalog(*f, jobs::CatalogUse::kAlways);
   if (!catalog) return report_error(catalog.error());
-  auto job = jobs::DesignJob::create(*f, *catalog);
+  auto job = jobs::DesignJob::create(*f, **catalog);
   if (!job) return report_error(job.error());
   args.design.explain = !args.no_explain;
   const bool tty = isatty(fileno(stderr));

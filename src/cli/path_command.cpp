@@ -15,6 +15,7 @@
 #include "field/field_io.hpp"
 #include "fieldsim/path_model.hpp"
 #include "formulation/formulation.hpp"
+#include "jobs/opening.hpp"
 #include "jobs/path_job.hpp"
 #include "report/svg_path.hpp"
 
@@ -66,7 +67,8 @@ std::pair<int, int> parse_range(const std::string& text) {
 }
 
 int run(const PathOptions& o) {
-  auto loaded = load_formulation(o.formulation);
+  // [field]/[path] or --field: the job checks which (no catalogue).
+  auto loaded = jobs::open_formulation(o.formulation, {}, "", jobs::Needs::Requires::kNothing);
   if (!loaded) throw HeliodroneError(loaded.error());
   if (o.field_file.empty() && o.mirror_area_m2)
     bad_option("--mirror-area-m2", "applies to --field only; give a --field");

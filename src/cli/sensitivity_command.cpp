@@ -8,10 +8,10 @@
 #include <memory>
 #include <string>
 
-#include "catalog/catalog_io.hpp"
 #include "cli/command.hpp"
 #include "core/output_files.hpp"
 #include "formulation/formulation.hpp"
+#include "jobs/opening.hpp"
 #include "jobs/sensitivity_job.hpp"
 #include "report/coupled_report.hpp"
 
@@ -35,12 +35,8 @@ int run(const SensitivityArgs& args) {
     if (!o) throw HeliodroneError(o.error());
     overrides.push_back(*o);
   }
-  auto f = load_formulation(args.formulation, overrides);
+  auto f = jobs::open_formulation(args.formulation, overrides, args.catalog_dir, jobs::Needs::Requires::kDesign);
   if (!f) throw HeliodroneError(f.error());
-  if (!args.catalog_dir.empty()) {
-    f->catalog_dir = args.catalog_dir;
-    f->catalog_source = "--catalog";
-  }
   // Refuse what would stop the writing before the work: no gnuplot, an unwritable folder.
   std::optional<OutputFiles> out;
   if (!args.out_dir.empty()) {
@@ -52,7 +48,7 @@ int run(const SensitivityArgs& args) {
     out.emplace();
     out->stage(std::filesystem::absolute(args.out_dir) / "sensitivity.json");
   }
-  auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
+  auto catalog = jobs::open_catalog(*f, jobs::CatalogUse::kAlways);
   if (!catalog) throw HeliodroneError(catalog.error());
   jobs::SensitivityJobOptions o;
   o.parameters = args.params;
@@ -60,7 +56,7 @@ int run(const SensitivityArgs& args) {
   o.curves = out.has_value();
   const bool tty = isatty(fileno(stderr));
   if (tty) std::cerr << "  sensitivity study..." << std::flush;
-  auto r = jobs::run_sensitivity(*f, *catalog, o);
+  auto r = jobs::run_sensitivity(*f, **catalog, o);
   if (tty) std::cerr << "\r                      \r" << std::flush;
   if (!r) throw HeliodroneError(r.error());
   std::vector<std::string> written;

@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
-#include "catalog/catalog_io.hpp"
 #include "cli/command.hpp"
 #include "formulation/formulation.hpp"
+#include "jobs/opening.hpp"
 #include "jobs/sweep_job.hpp"
 
 namespace heliodrone::cli {
@@ -23,20 +23,14 @@ struct SweepOptions {
 };
 
 int run(const SweepOptions& options) {
-  auto formulation = load_formulation(options.formulation);
-  if (!formulation) throw HeliodroneError(formulation.error());
-  const Formulation& f = *formulation;
-  std::optional<Catalog> catalog;
-  if (f.needs_catalog() || !options.catalog_dir.empty()) {
-    auto loaded = load_catalog(options.catalog_dir.empty() ? f.catalog_dir : options.catalog_dir,
-                               options.catalog_dir.empty() ? f.catalog_source : std::string("--catalog"));
-    if (!loaded) throw HeliodroneError(loaded.error());
-    catalog = std::move(*loaded);
-  }
+  auto opened = jobs::open_job(options.formulation, {}, options.catalog_dir,
+                               {jobs::Needs::Requires::kSweep, jobs::CatalogUse::kIfNamed});
+  if (!opened) throw HeliodroneError(opened.error());
+  const Formulation& f = opened->formulation;
   jobs::SweepJobOptions so;
   so.targets_min = options.targets;
   so.curve = options.curve;
-  const auto ran = jobs::run_sweep_job(f, catalog ? &*catalog : nullptr, so);
+  const auto ran = jobs::run_sweep_job(f, opened->catalog_or_null(), so);
   if (!ran) return report_error(ran.error());
   const jobs::SweepJobResult& r = *ran;
   if (options.format == "json") {

@@ -5,9 +5,10 @@
 
 #include <fmt/format.h>
 
-#include "catalog/catalog_io.hpp"
 #include "design/coupled_loop.hpp"
 #include "design/sizer.hpp"
+#include "formulation/sections.hpp"
+#include "jobs/opening.hpp"
 #include "report/svg_path.hpp"
 #include "sweep/sweep.hpp"
 
@@ -136,10 +137,7 @@ Expected<std::vector<std::string>> CoupledJobResult::write_outputs(const std::st
 namespace {
 
 CoupledJobResult run_unguarded(const Formulation& f, const Catalog* catalog, const CoupledJobOptions& o) {
-  if (!f.field) {
-    throw HeliodroneError(Error{ErrorCode::kInvalidInput, "the coupled job needs [field] and [path] sections",
-                                SourcePos{f.file, 0, 0, ""}});
-  }
+  if (!f.field) throw HeliodroneError(missing_section(f, Section::kField));
   CoupledSpec spec = f.coupled.value_or(CoupledSpec{});
   spec.prices = f.prices;
   if (!o.joint) spec.joint = false;
@@ -204,20 +202,9 @@ Expected<CoupledJobResult> run_coupled(const Formulation& f, const Catalog* cata
 Expected<CoupledJobResult> run_coupled(const std::string& formulation_path, const std::vector<Override>& overrides,
                                        const CoupledJobOptions& options, const std::string& catalog_dir) {
   return guarded([&]() -> Expected<CoupledJobResult> {
-    auto f = load_formulation(formulation_path, overrides);
-    if (!f) return f.error();
-    if (!catalog_dir.empty()) {
-      f->catalog_dir = catalog_dir;
-      f->catalog_source = "--catalog";
-    }
-    const CoupledSpec spec = f->coupled.value_or(CoupledSpec{});
-    std::optional<Catalog> catalog;
-    if (spec.sizing == CoupledSizing::kDesign || f->needs_catalog()) {
-      auto c = load_catalog(f->catalog_dir, f->catalog_source);
-      if (!c) return c.error();
-      catalog = std::move(*c);
-    }
-    return run_coupled(*f, catalog ? &*catalog : nullptr, options);
+    auto opened = open_job(formulation_path, overrides, catalog_dir, {Needs::Requires::kField, CatalogUse::kIfNeeded});
+    if (!opened) return opened.error();
+    return run_coupled(opened->formulation, opened->catalog_or_null(), options);
   });
 }
 

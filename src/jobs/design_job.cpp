@@ -6,8 +6,9 @@
 #include <fmt/format.h>
 #include <heliodrone/config.hpp>
 
-#include "catalog/catalog_io.hpp"
 #include "core/options.hpp"
+#include "formulation/sections.hpp"
+#include "jobs/opening.hpp"
 #ifdef HELIODRONE_HAVE_BONMIN
 #include "bonmin/bonmin_solver.hpp"
 #endif
@@ -242,10 +243,7 @@ std::string DesignJobResult::to_table() const {
 }
 
 Expected<DesignJob> DesignJob::create(const Formulation& formulation, const Catalog& catalog) {
-  if (!formulation.design) {
-    return Error{ErrorCode::kInvalidInput, "the formulation has no [design] section",
-                 SourcePos{formulation.file, 0, 0, "design"}};
-  }
+  if (auto s = require_section(formulation, Section::kDesign); !s) return s.error();
   auto problem = bnb::Problem::build(formulation, catalog);
   if (!problem) return problem.error();
   return DesignJob(formulation, std::move(*problem));
@@ -339,15 +337,9 @@ void DesignJob::solve(const DesignJobOptions& options, DesignJobResult& r) const
 Expected<DesignJobResult> run_design(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const DesignJobOptions& options, const std::string& catalog_dir) {
   return guarded([&]() -> Expected<DesignJobResult> {
-    auto f = load_formulation(formulation_path, overrides);
-    if (!f) return f.error();
-    if (!catalog_dir.empty()) {
-      f->catalog_dir = catalog_dir;
-      f->catalog_source = "--catalog";
-    }
-    auto catalog = load_catalog(f->catalog_dir, f->catalog_source);
-    if (!catalog) return catalog.error();
-    auto job = DesignJob::create(*f, *catalog);
+    auto opened = open_job(formulation_path, overrides, catalog_dir, {Needs::Requires::kDesign, CatalogUse::kAlways});
+    if (!opened) return opened.error();
+    auto job = DesignJob::create(opened->formulation, *opened->catalog);
     if (!job) return job.error();
     return job->run(options);
   });

@@ -4,10 +4,10 @@
 
 #include <fmt/format.h>
 
-#include "catalog/catalog_io.hpp"
 #include "core/output_files.hpp"
 #include "formulation/field_section.hpp"
 #include "jobs/coupled_job.hpp"
+#include "jobs/opening.hpp"
 #include "jobs/reproduce.hpp"
 #include "pareto/front_report.hpp"
 #include "report/coupled_report.hpp"
@@ -454,20 +454,10 @@ ParetoJobResult run_pareto(const Formulation& f, const Catalog* catalog, const P
 Expected<ParetoJobResult> run_pareto(const std::string& formulation_path, const std::vector<Override>& overrides,
                                      const ParetoJobOptions& options, const std::string& catalog_dir) {
   return guarded([&]() -> Expected<ParetoJobResult> {
-    auto f = load_formulation(formulation_path, overrides);
-    if (!f) return f.error();
-    if (!catalog_dir.empty()) {
-      f->catalog_dir = catalog_dir;
-      f->catalog_source = "--catalog";
-    }
-    std::optional<Catalog> catalog;
-    const bool coupled_sweep = f->field && f->coupled && f->coupled->sizing == CoupledSizing::kSweep;
-    if (!coupled_sweep || f->needs_catalog()) {
-      auto c = load_catalog(f->catalog_dir, f->catalog_source);
-      if (!c) return c.error();
-      catalog = std::move(*c);
-    }
-    return run_pareto(*f, catalog ? &*catalog : nullptr, options);
+    auto opened =
+        open_job(formulation_path, overrides, catalog_dir, {Needs::Requires::kNothing, CatalogUse::kIfNeeded});
+    if (!opened) return opened.error();
+    return run_pareto(opened->formulation, opened->catalog_or_null(), options);
   });
 }
 

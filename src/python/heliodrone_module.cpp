@@ -22,11 +22,11 @@
 
 #include "batch/batch.hpp"
 #include "batch/provenance.hpp"
-#include "catalog/catalog_io.hpp"
 #include "core/options.hpp"
 #include "formulation/formulation.hpp"
 #include "jobs/coupled_job.hpp"
 #include "jobs/design_job.hpp"
+#include "jobs/opening.hpp"
 
 namespace py = pybind11;
 using heliodrone::Error;
@@ -124,37 +124,29 @@ py::object design(const std::string& path, const py::dict& overrides, const std:
                   const std::optional<std::string>& nlp, int top, const std::optional<std::string>& catalog,
                   bool explain) {
   KeepPythonSignals keep;
-  auto f = heliodrone::load_formulation(path, overrides_of(overrides));
+  namespace jobs = heliodrone::jobs;
+  // [design], unless [field]/[path] make it the coupled job.
+  auto f = jobs::open_formulation(path, overrides_of(overrides), catalog.value_or(""),
+                                  jobs::Needs::Requires::kDesignOrField, "catalog argument");
   if (!f) raise(f.error());
-  if (catalog) {
-    f->catalog_dir = *catalog;
-    f->catalog_source = "catalog argument";
-  }
   if (f->field) {
-    heliodrone::jobs::CoupledJobOptions o;
+    jobs::CoupledJobOptions o;
     o.nlp = nlp.value_or(std::string(heliodrone::option_record("coupled.nlp").default_text));
-    std::optional<heliodrone::Catalog> cat;
-    const auto spec = f->coupled.value_or(heliodrone::CoupledSpec{});
-    if (spec.sizing == heliodrone::CoupledSizing::kDesign || f->needs_catalog()) {
-      auto c = heliodrone::load_catalog(f->catalog_dir);
-      if (!c) raise(c.error());
-      cat = std::move(*c);
-    }
-    auto r = heliodrone::jobs::run_coupled(*f, cat ? &*cat : nullptr, o);
+    auto cat = jobs::open_catalog(*f, jobs::CatalogUse::kIfNeeded);
+    if (!cat) raise(cat.error());
+    auto r = jobs::run_coupled(*f, *cat ? &**cat : nullptr, o);
     if (!r) raise(r.error());
     return from_json(r->to_json());
   }
-  if (!f->design)
-    raise(Error{ErrorCode::kInvalidInput, "the formulation has no [design] section", {path, 0, 0, "design"}});
   heliodrone::jobs::DesignJobOptions o;
   o.solver = solver;
   o.nlp = nlp.value_or(std::string(heliodrone::option_record("design.nlp").default_text));
   o.top = top;
   o.explain = explain;
   if (auto why = o.validate(); !why.empty()) raise_input(why);
-  auto c = heliodrone::load_catalog(f->catalog_dir);
+  auto c = jobs::open_catalog(*f, jobs::CatalogUse::kAlways);
   if (!c) raise(c.error());
-  auto job = heliodrone::jobs::DesignJob::create(*f, *c);
+  auto job = jobs::DesignJob::create(*f, **c);
   if (!job) raise(job.error());
   const auto r = job->run(o);
   if (!r.call) raise(r.call.error());
