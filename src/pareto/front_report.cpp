@@ -13,13 +13,6 @@ namespace {
 
 ojson num(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
 
-// A gnuplot string literal in single quotes.
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
 // Colour-blind-safe cycle (Okabe-Ito, then Tol's muted), one per combination.
 const char* kColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9",
                           "#882255", "#117733", "#332288", "#999933", "#AA4499", "#44AA99"};
@@ -111,7 +104,7 @@ std::string csv_field(const std::string& s) {
 }
 
 void write_front_plot(OutputFiles& out, const std::string& dir, const std::string& stem, const FrontPlot& p) {
-  const std::string dat = quoted(stem + ".dat");
+  const std::string dat = gnuplot_quoted(stem + ".dat");
   const bool three = p.objectives.size() == 3;
   std::map<std::string, std::size_t> colour_of;
   auto colour = [&](const std::string& combination) {
@@ -134,13 +127,13 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
       titled[c] = true;
       add(fmt::format("{} index {} with {} lw 2.5 lc rgb '{}' {}", dat, index++,
                       s.continuous ? "lines" : "linespoints pt 7 ps 0.6", kColours[c % kNumColours],
-                      title ? "title " + quoted(s.combination) : std::string("notitle")));
+                      title ? "title " + gnuplot_quoted(s.combination) : std::string("notitle")));
     }
     data += "# points\n";
     for (const auto& v : p.points) data += fmt::format("{:.9g} {:.9g}\n", v[0], v[1]);
     data += "\n\n";
     add(fmt::format("{} index {} with points pt 6 ps 0.7 lc rgb '#333333' title {}", dat, index++,
-                    quoted(fmt::format("front points ({})", p.points.size()))));
+                    gnuplot_quoted(fmt::format("front points ({})", p.points.size()))));
     if (!p.switches.empty()) {
       data += "# switch points (the design after the switch)\n";
       for (const auto& s : p.switches) {
@@ -149,7 +142,7 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
       }
       data += "\n\n";
       add(fmt::format("{} index {} with points pt 2 ps 1.6 lw 2 lc rgb '#000000' title {}", dat, index++,
-                      quoted(fmt::format("switch points ({})", p.switches.size()))));
+                      gnuplot_quoted(fmt::format("switch points ({})", p.switches.size()))));
     }
   } else {
     data += "# points: x y colour\n";
@@ -157,21 +150,22 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
     data += "\n\n";
     add(fmt::format(
         "{} index {} using 1:2:3 with points pt 7 ps 1.0 palette title {}", dat, index++,
-        quoted(fmt::format("front points ({}), colour: {}", p.points.size(), axis_label(p.objectives[2])))));
+        gnuplot_quoted(fmt::format("front points ({}), colour: {}", p.points.size(), axis_label(p.objectives[2])))));
   }
   if (p.knee >= 0 && p.knee < static_cast<int>(p.points.size())) {
     const auto& v = p.points[static_cast<std::size_t>(p.knee)];
     data += fmt::format("# knee\n{:.9g} {:.9g}\n\n\n", v[0], v[1]);
     // The legend's sample is a smaller ring (the plot's would overflow the legend's box).
     add(fmt::format("{} index {} with points pt 6 ps 3 lw 2.5 lc rgb '#c62828' notitle", dat, index++));
-    add(fmt::format("keyentry with points pt 6 ps 1.4 lw 2.5 lc rgb '#c62828' title {}",
-                    quoted(fmt::format("knee: {:.6g} {}, {:.6g} {}", v[0], pareto_objective_def(p.objectives[0]).unit,
-                                       v[1], pareto_objective_def(p.objectives[1]).unit))));
+    add(fmt::format(
+        "keyentry with points pt 6 ps 1.4 lw 2.5 lc rgb '#c62828' title {}",
+        gnuplot_quoted(fmt::format("knee: {:.6g} {}, {:.6g} {}", v[0], pareto_objective_def(p.objectives[0]).unit, v[1],
+                                   pareto_objective_def(p.objectives[1]).unit))));
   }
   std::string gp;
   gp += "# A Pareto front, written by heliodrone (heliodrone pareto).\n";
   gp += "set terminal svg size 1000,900 dynamic enhanced font 'Helvetica,13' background rgb 'white'\n";
-  gp += fmt::format("set output {}\n", quoted(stem + ".svg"));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(stem + ".svg"));
   auto esc = [](const std::string& t) {
     std::string o;
     for (char c : t) {
@@ -184,16 +178,16 @@ void write_front_plot(OutputFiles& out, const std::string& dir, const std::strin
   // An empty second line under the x label: the legend below the plot is placed for gnuplot's
   // font metrics and covered half the label as SVG viewers render it.
   gp += "set xlabel \"" + esc(axis_label(p.objectives[0])) + "\\n\" noenhanced\n";
-  gp += fmt::format("set ylabel {} noenhanced\n", quoted(axis_label(p.objectives[1])));
+  gp += fmt::format("set ylabel {} noenhanced\n", gnuplot_quoted(axis_label(p.objectives[1])));
   if (three)
     gp += fmt::format("set cblabel {} noenhanced\nset palette rgbformulae 30,31,32\n",
-                      quoted(axis_label(p.objectives[2])));
+                      gnuplot_quoted(axis_label(p.objectives[2])));
   gp +=
       "set grid lc rgb '#dddddd'\nset key outside below left box opaque spacing 1.1 maxcols 1 noenhanced font ',10'\n";
   gp += "set border 3\nset tics nomirror\n";
   if (colour_of.size() > kLegendMax) {
     gp += fmt::format("set label 1 {} at graph 1.0, graph -0.08 right font ',10' noenhanced\n",
-                      quoted(fmt::format("(+{} more combinations)", colour_of.size() - kLegendMax)));
+                      gnuplot_quoted(fmt::format("(+{} more combinations)", colour_of.size() - kLegendMax)));
   }
   gp += "plot " + plot + "\n";
   plot_with_gnuplot_staged(out, dir, stem, data, gp);

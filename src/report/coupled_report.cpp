@@ -36,13 +36,6 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// A gnuplot string literal in single quotes (only the quote itself needs doubling).
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
 // A two-line gnuplot title in double quotes ("\n" breaks the line), printed as is (noenhanced).
 std::string title_command(const std::string& first, const std::string& second) {
   auto esc = [](const std::string& t) {
@@ -113,7 +106,12 @@ void plot_with_gnuplot(OutputFiles& out, const std::string& dir, const std::vect
   run_gnuplot(scripts, out.scratch(base, plots.front().stem + ".log"));
 }
 
-std::string gnuplot_quoted(const std::string& s) { return quoted(s); }
+// Only the quote itself needs doubling in a single-quoted gnuplot string.
+std::string gnuplot_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
 
 namespace {
 
@@ -559,22 +557,22 @@ void write_hover_plot(const CoupledReport& r, OutputFiles& out, const std::strin
     data += fmt::format("# {}\n", c.label);
     for (const auto& [m, t] : c.auw_kg_time_min) data += fmt::format("{:.5f} {:.5f}\n", m, t);
     data += "\n\n";
-    plot +=
-        fmt::format("{}{} index {} with lines lw {} title {}", plot.empty() ? "" : ", \\\n     ", quoted(stem + ".dat"),
-                    index++, c.chosen ? 3.5 : 1.8, quoted(c.label + (c.chosen ? " (chosen)" : "")));
+    plot += fmt::format("{}{} index {} with lines lw {} title {}", plot.empty() ? "" : ", \\\n     ",
+                        gnuplot_quoted(stem + ".dat"), index++, c.chosen ? 3.5 : 1.8,
+                        gnuplot_quoted(c.label + (c.chosen ? " (chosen)" : "")));
   }
   data += fmt::format("# design\n{:.5f} {:.5f}\n", d.auw_g / 1000, d.flight_time_min);
   const double F = r.loop.design.design_flight_time_min;
   plot += fmt::format(", \\\n     {} with lines dt 2 lw 1.5 lc rgb '#555555' title {}", F,
-                      quoted(fmt::format("design flight time {:.0f} min", F)));
-  plot += fmt::format(", \\\n     {} index {} with points pt 7 ps 1.6 lc rgb '#c62828' title {}", quoted(stem + ".dat"),
-                      index,
-                      quoted(fmt::format("design: {:.0f} mAh, {:.1f} kg, {:.1f} min", d.capacity_mAh, d.auw_g / 1000,
-                                         d.flight_time_min)));
+                      gnuplot_quoted(fmt::format("design flight time {:.0f} min", F)));
+  plot += fmt::format(", \\\n     {} index {} with points pt 7 ps 1.6 lc rgb '#c62828' title {}",
+                      gnuplot_quoted(stem + ".dat"), index,
+                      gnuplot_quoted(fmt::format("design: {:.0f} mAh, {:.1f} kg, {:.1f} min", d.capacity_mAh,
+                                                 d.auw_g / 1000, d.flight_time_min)));
   std::string gp;
   gp += "# Hover time against all-up mass (thesis Figures 3.14 and 4.2), written by heliodrone.\n";
   gp += fmt::format("set terminal svg size 900,640 dynamic enhanced font 'Helvetica,14' background rgb 'white'\n");
-  gp += fmt::format("set output {}\n", quoted(stem + ".svg"));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(stem + ".svg"));
   gp +=
       title_command("Hover time against all-up mass", fmt::format("{} rotors, {}, {} {}S, payload {:.1f} kg", d.rotors,
                                                                   d.motor, d.battery, d.cells, d.payload_g / 1000));
@@ -593,7 +591,7 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
   const bool summary = draws_summary(field, r.drawing);
   const int drones = static_cast<int>(run.drones.size());
   const bool sectors = drones > 1 && run.sector_of.size() == field.heliostats.size();
-  const std::string file = quoted(stem + ".dat");
+  const std::string file = gnuplot_quoted(stem + ".dat");
   // Heliostats with their sector's colour (gnuplot's "lc rgb variable" reads 0xRRGGBB).
   std::string data = "# heliostats: x_m y_m colour (their drone's sector)\n";
   for (std::size_t i = 0; i < field.heliostats.size(); ++i) {
@@ -603,9 +601,10 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
   }
   data += "\n\n";
   int index = 1;
-  std::string plot = fmt::format(
-      "{} index 0 using 1:2:3 with points pt 5 ps {} lc rgb variable title {}", file, summary ? 0.3 : 0.45,
-      quoted(sectors ? fmt::format("heliostats, coloured by drone ({} sectors)", drones) : std::string("heliostat")));
+  std::string plot =
+      fmt::format("{} index 0 using 1:2:3 with points pt 5 ps {} lc rgb variable title {}", file, summary ? 0.3 : 0.45,
+                  gnuplot_quoted(sectors ? fmt::format("heliostats, coloured by drone ({} sectors)", drones)
+                                         : std::string("heliostat")));
   if (summary) {
     // Landings per cell, as circles of area in proportion (one drawing, not 10^5 legs).
     const VisitDensity v = visit_density(field, run);
@@ -625,7 +624,7 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
           ", \\\n     {} index {} with circles fs transparent solid 0.35 noborder lc rgb '#263238' "
           "title {}",
           file, index++,
-          quoted(fmt::format("drone landings per {:.0f} m cell (circle area; most {})", v.cell_m, v.most)));
+          gnuplot_quoted(fmt::format("drone landings per {:.0f} m cell (circle area; most {})", v.cell_m, v.most)));
     }
   } else {
     for (const auto& st : kLegStyles) {
@@ -641,12 +640,12 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
       data += fmt::format("# {} ({} legs): x y dx dy\n", st.label, legs);
       data += block + "\n\n";
       plot += fmt::format(", \\\n     {} index {} with vectors nohead lw 1.1 lc rgb '{}' title {}", file, index++,
-                          st.colour, quoted(fmt::format("{} ({})", st.label, legs)));
+                          st.colour, gnuplot_quoted(fmt::format("{} ({})", st.label, legs)));
     }
   }
   data += "# central station\n" + fmt::format("{:.3f} {:.3f}\n\n\n", run.station.x_m, run.station.y_m);
   plot += fmt::format(", \\\n     {} index {} with points pt 5 ps 2.2 lc rgb '#0d47a1' title {}", file, index++,
-                      quoted(run.scenario == Scenario::kCart ? "depot" : "central station (water, charging)"));
+                      gnuplot_quoted(run.scenario == Scenario::kCart ? "depot" : "central station (water, charging)"));
   if (run.stations.size() > 1) {
     data += "# stations inside the field: x y label\n";
     for (std::size_t k = 1; k < run.stations.size(); ++k) {
@@ -654,8 +653,8 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
     }
     data += "\n\n";
     plot += fmt::format(", \\\n     {} index {} with points pt 5 ps 1.6 lc rgb '#1976d2' title {}", file, index,
-                        quoted(fmt::format("stations inside the field ({}, {} charger(s) each)",
-                                           run.stations.size() - 1, run.chargers_per_station)));
+                        gnuplot_quoted(fmt::format("stations inside the field ({}, {} charger(s) each)",
+                                                   run.stations.size() - 1, run.chargers_per_station)));
     plot +=
         fmt::format(", \\\n     {} index {} using 1:2:3 with labels offset 1.2,0.6 font ',11' notitle", file, index);
     ++index;
@@ -670,7 +669,7 @@ void write_field_plot(const CoupledReport& r, OutputFiles& out, const std::strin
   std::string gp;
   gp += "# The field and the drones' paths, written by heliodrone.\n";
   gp += "set terminal svg size 1200,860 dynamic enhanced font 'Helvetica,14' background rgb 'white'\n";
-  gp += fmt::format("set output {}\n", quoted(stem + ".svg"));
+  gp += fmt::format("set output {}\n", gnuplot_quoted(stem + ".svg"));
   gp += title_command(
       fmt::format("{}: {} drone(s) over {} days, field time {}{}", plant_name(r), drones, r.path.cleaning_period_days,
                   hms_text(run.total_s), summary ? " (summary view)" : ""),
