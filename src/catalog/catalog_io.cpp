@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -21,41 +22,111 @@ namespace {
 constexpr double kMinVoltsPerCell = 3.0;
 constexpr double kMaxVoltsPerCell = 4.4;
 
-const std::vector<std::string_view> kMotorColumns = {"id",
-                                                     "maker",
-                                                     "model",
-                                                     "kv_rpm_per_v",
-                                                     "mass_g",
-                                                     "min_cells",
-                                                     "max_cells",
-                                                     "max_current_a",
-                                                     "max_power_w",
-                                                     "resistance_ohm",
-                                                     "no_load_current_a",
-                                                     "price_usd",
-                                                     "source"};
-const std::vector<std::string_view> kMotorRequired = {"id",     "maker",     "model",     "kv_rpm_per_v",
-                                                      "mass_g", "min_cells", "max_cells", "source"};
-const std::vector<std::string_view> kPropellerColumns = {"id",     "maker",  "model",   "diameter_in", "pitch_in",
-                                                         "blades", "mass_g", "max_rpm", "price_usd",   "source"};
-const std::vector<std::string_view> kPropellerRequired = {"id",       "maker",  "model", "diameter_in",
-                                                          "pitch_in", "blades", "source"};
-const std::vector<std::string_view> kCombinationColumns = {"id",    "motor_id",     "propeller_id", "voltage_v",
-                                                           "cells", "max_thrust_g", "source"};
-const std::vector<std::string_view> kPointColumns = {"combination_id", "throttle_pct", "thrust_g",  "power_w",
-                                                     "current_a",      "rpm",          "torque_nm", "source"};
-const std::vector<std::string_view> kPointRequired = {"combination_id", "throttle_pct", "thrust_g", "power_w",
-                                                      "source"};
-const std::vector<std::string_view> kBatteryColumns = {"id",           "maker",  "model",           "cells",
-                                                       "capacity_mAh", "mass_g", "max_discharge_c", "burst_discharge_c",
-                                                       "price_usd",    "source"};
-const std::vector<std::string_view> kBatteryRequired = {"id",           "maker",  "model",           "cells",
-                                                        "capacity_mAh", "mass_g", "max_discharge_c", "source"};
-const std::vector<std::string_view> kEscColumns = {
-    "id",        "maker",     "model",  "max_current_a", "burst_current_a",
-    "min_cells", "max_cells", "mass_g", "price_usd",     "source"};
-const std::vector<std::string_view> kEscRequired = {"id",        "maker",     "model",  "max_current_a",
-                                                    "min_cells", "max_cells", "mass_g", "source"};
+// The columns of each file, in file order, with the member each one fills. Reading, writing, the
+// required and the known columns all come from these tables: a column is required unless its
+// member is optional.
+template <class T>
+using Member = std::variant<std::string T::*, double T::*, std::optional<double> T::*, int T::*>;
+
+template <class T>
+struct Column {
+  std::string_view name;
+  Member<T> member;
+};
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+
+const std::vector<Column<Motor>> kMotorTable = {
+    {"id", &Motor::id},
+    {"maker", &Motor::maker},
+    {"model", &Motor::model},
+    {"kv_rpm_per_v", &Motor::kv_rpm_per_v},
+    {"mass_g", &Motor::mass_g},
+    {"min_cells", &Motor::min_cells},
+    {"max_cells", &Motor::max_cells},
+    {"max_current_a", &Motor::max_current_a},
+    {"max_power_w", &Motor::max_power_w},
+    {"resistance_ohm", &Motor::resistance_ohm},
+    {"no_load_current_a", &Motor::no_load_current_a},
+    {"price_usd", &Motor::price_usd},
+    {"source", &Motor::source},
+};
+const std::vector<Column<Propeller>> kPropellerTable = {
+    {"id", &Propeller::id},
+    {"maker", &Propeller::maker},
+    {"model", &Propeller::model},
+    {"diameter_in", &Propeller::diameter_in},
+    {"pitch_in", &Propeller::pitch_in},
+    {"blades", &Propeller::blades},
+    {"mass_g", &Propeller::mass_g},
+    {"max_rpm", &Propeller::max_rpm},
+    {"price_usd", &Propeller::price_usd},
+    {"source", &Propeller::source},
+};
+const std::vector<Column<Combination>> kCombinationTable = {
+    {"id", &Combination::id},
+    {"motor_id", &Combination::motor_id},
+    {"propeller_id", &Combination::propeller_id},
+    {"voltage_v", &Combination::voltage_v},
+    {"cells", &Combination::cells},
+    {"max_thrust_g", &Combination::max_thrust_g},
+    {"source", &Combination::source},
+};
+// combination_points.csv: these columns between combination_id (the point's combination) and
+// source (read and checked; a combination's points are written with its source).
+const std::vector<Column<ThrustPoint>> kPointTable = {
+    {"throttle_pct", &ThrustPoint::throttle_pct},
+    {"thrust_g", &ThrustPoint::thrust_g},
+    {"power_w", &ThrustPoint::power_w},
+    {"current_a", &ThrustPoint::current_a},
+    {"rpm", &ThrustPoint::rpm},
+    {"torque_nm", &ThrustPoint::torque_nm},
+};
+const std::vector<Column<BatteryPack>> kBatteryTable = {
+    {"id", &BatteryPack::id},
+    {"maker", &BatteryPack::maker},
+    {"model", &BatteryPack::model},
+    {"cells", &BatteryPack::cells},
+    {"capacity_mAh", &BatteryPack::capacity_mAh},
+    {"mass_g", &BatteryPack::mass_g},
+    {"max_discharge_c", &BatteryPack::max_discharge_c},
+    {"burst_discharge_c", &BatteryPack::burst_discharge_c},
+    {"price_usd", &BatteryPack::price_usd},
+    {"source", &BatteryPack::source},
+};
+const std::vector<Column<Esc>> kEscTable = {
+    {"id", &Esc::id},
+    {"maker", &Esc::maker},
+    {"model", &Esc::model},
+    {"max_current_a", &Esc::max_current_a},
+    {"burst_current_a", &Esc::burst_current_a},
+    {"min_cells", &Esc::min_cells},
+    {"max_cells", &Esc::max_cells},
+    {"mass_g", &Esc::mass_g},
+    {"price_usd", &Esc::price_usd},
+    {"source", &Esc::source},
+};
+
+template <class T>
+bool is_required(const Column<T>& c) {
+  return !std::holds_alternative<std::optional<double> T::*>(c.member);
+}
+
+// The table's column names: all of them, or the required ones; `before` and `after` around them.
+template <class T>
+std::vector<std::string_view> column_names(const std::vector<Column<T>>& table, bool required_only,
+                                           std::vector<std::string_view> before = {},
+                                           const std::vector<std::string_view>& after = {}) {
+  std::vector<std::string_view> out = std::move(before);
+  for (const auto& c : table) {
+    if (!required_only || is_required(c)) out.push_back(c.name);
+  }
+  out.insert(out.end(), after.begin(), after.end());
+  return out;
+}
 
 // Upper ends of each numeric column's range: a generous bound on any multirotor part (a 100 kg
 // motor, a 5 m propeller, a 10 t thrust, a 10 000 Ah pack), far beyond the shipped catalogue's
@@ -326,59 +397,48 @@ int whole(const CsvRow& row, std::string_view column) {
   return row.integer(column, -1000000, 1000000);  // range is checked by Checker with the rule's text
 }
 
+// One row into an item, column by column in file order (so the first bad cell is the one named).
+template <class T>
+void read_columns(const CsvRow& row, const std::vector<Column<T>>& table, T& item) {
+  for (const auto& c : table) {
+    std::visit(Overloaded{[&](std::string T::*m) { item.*m = row.text(c.name); },
+                          [&](double T::*m) { item.*m = row.number(c.name); },
+                          [&](std::optional<double> T::*m) { item.*m = opt(row, c.name); },
+                          [&](int T::*m) { item.*m = whole(row, c.name); }},
+               c.member);
+  }
+}
+
+template <class T>
+CsvTable open_items(const std::string& dir, Table t, const std::vector<Column<T>>& table) {
+  return open_table(dir, t, column_names(table, true), column_names(table, false));
+}
+
+template <class T>
+std::vector<T> read_items(const CsvTable& csv, const std::vector<Column<T>>& table) {
+  std::vector<T> items;
+  items.reserve(csv.size());
+  for (const CsvRow& r : csv) read_columns(r, table, items.emplace_back());
+  return items;
+}
+
 Catalog load(const std::string& dir) {
-  CsvTable motors_t = open_table(dir, Table::kMotors, kMotorRequired, kMotorColumns);
-  CsvTable props_t = open_table(dir, Table::kPropellers, kPropellerRequired, kPropellerColumns);
-  CsvTable combos_t = open_table(dir, Table::kCombinations, kCombinationColumns, kCombinationColumns);
-  CsvTable points_t = open_table(dir, Table::kPoints, kPointRequired, kPointColumns);
-  CsvTable bats_t = open_table(dir, Table::kBatteries, kBatteryRequired, kBatteryColumns);
-  CsvTable escs_t = open_table(dir, Table::kEscs, kEscRequired, kEscColumns);
+  CsvTable motors_t = open_items(dir, Table::kMotors, kMotorTable);
+  CsvTable props_t = open_items(dir, Table::kPropellers, kPropellerTable);
+  CsvTable combos_t = open_items(dir, Table::kCombinations, kCombinationTable);
+  CsvTable points_t = open_table(dir, Table::kPoints, column_names(kPointTable, true, {"combination_id"}, {"source"}),
+                                 column_names(kPointTable, false, {"combination_id"}, {"source"}));
+  CsvTable bats_t = open_items(dir, Table::kBatteries, kBatteryTable);
+  CsvTable escs_t = open_items(dir, Table::kEscs, kEscTable);
 
   Catalog c;
   c.directory = dir;
-  for (const CsvRow& r : motors_t) {
-    Motor m;
-    m.id = r.text("id");
-    m.maker = r.text("maker");
-    m.model = r.text("model");
-    m.kv_rpm_per_v = r.number("kv_rpm_per_v");
-    m.mass_g = r.number("mass_g");
-    m.min_cells = whole(r, "min_cells");
-    m.max_cells = whole(r, "max_cells");
-    m.max_current_a = opt(r, "max_current_a");
-    m.max_power_w = opt(r, "max_power_w");
-    m.resistance_ohm = opt(r, "resistance_ohm");
-    m.no_load_current_a = opt(r, "no_load_current_a");
-    m.price_usd = opt(r, "price_usd");
-    m.source = r.text("source");
-    c.motors.push_back(std::move(m));
-  }
-  for (const CsvRow& r : props_t) {
-    Propeller p;
-    p.id = r.text("id");
-    p.maker = r.text("maker");
-    p.model = r.text("model");
-    p.diameter_in = r.number("diameter_in");
-    p.pitch_in = r.number("pitch_in");
-    p.blades = whole(r, "blades");
-    p.mass_g = opt(r, "mass_g");
-    p.max_rpm = opt(r, "max_rpm");
-    p.price_usd = opt(r, "price_usd");
-    p.source = r.text("source");
-    c.propellers.push_back(std::move(p));
-  }
+  c.motors = read_items(motors_t, kMotorTable);
+  c.propellers = read_items(props_t, kPropellerTable);
+  c.combinations = read_items(combos_t, kCombinationTable);
   std::map<std::string, std::size_t> combo_index;
-  for (const CsvRow& r : combos_t) {
-    Combination k;
-    k.id = r.text("id");
-    k.motor_id = r.text("motor_id");
-    k.propeller_id = r.text("propeller_id");
-    k.voltage_v = r.number("voltage_v");
-    k.cells = whole(r, "cells");
-    k.max_thrust_g = r.number("max_thrust_g");
-    k.source = r.text("source");
-    combo_index.emplace(k.id, c.combinations.size());  // duplicates are refused by Checker
-    c.combinations.push_back(std::move(k));
+  for (std::size_t i = 0; i < c.combinations.size(); ++i) {
+    combo_index.emplace(c.combinations[i].id, i);  // duplicates are refused by Checker
   }
   // Points, grouped by combination with their rows, then sorted by throttle.
   std::vector<std::vector<const CsvRow*>> point_rows(c.combinations.size());
@@ -390,12 +450,7 @@ Catalog load(const std::string& dir) {
                         fmt::format("unknown combination '{}': no such id in combinations.csv", id));
     }
     ThrustPoint p;
-    p.throttle_pct = r.number("throttle_pct");
-    p.thrust_g = r.number("thrust_g");
-    p.power_w = r.number("power_w");
-    p.current_a = opt(r, "current_a");
-    p.rpm = opt(r, "rpm");
-    p.torque_nm = opt(r, "torque_nm");
+    read_columns(r, kPointTable, p);
     r.text("source");
     c.combinations[it->second].points.push_back(p);
     point_rows[it->second].push_back(&r);
@@ -415,34 +470,8 @@ Catalog load(const std::string& dir) {
     pts = std::move(sorted);
     point_rows[i] = std::move(rows);
   }
-  for (const CsvRow& r : bats_t) {
-    BatteryPack b;
-    b.id = r.text("id");
-    b.maker = r.text("maker");
-    b.model = r.text("model");
-    b.cells = whole(r, "cells");
-    b.capacity_mAh = r.number("capacity_mAh");
-    b.mass_g = r.number("mass_g");
-    b.max_discharge_c = r.number("max_discharge_c");
-    b.burst_discharge_c = opt(r, "burst_discharge_c");
-    b.price_usd = opt(r, "price_usd");
-    b.source = r.text("source");
-    c.batteries.push_back(std::move(b));
-  }
-  for (const CsvRow& r : escs_t) {
-    Esc e;
-    e.id = r.text("id");
-    e.maker = r.text("maker");
-    e.model = r.text("model");
-    e.max_current_a = r.number("max_current_a");
-    e.burst_current_a = opt(r, "burst_current_a");
-    e.min_cells = whole(r, "min_cells");
-    e.max_cells = whole(r, "max_cells");
-    e.mass_g = r.number("mass_g");
-    e.price_usd = opt(r, "price_usd");
-    e.source = r.text("source");
-    c.escs.push_back(std::move(e));
-  }
+  c.batteries = read_items(bats_t, kBatteryTable);
+  c.escs = read_items(escs_t, kEscTable);
 
   const CsvTable* tables[] = {&motors_t, &props_t, &combos_t, &points_t, &bats_t, &escs_t};
   Checker checker([&](Table t, std::size_t item, std::size_t point, std::string_view field) {
@@ -487,55 +516,50 @@ void write_header(std::string& out, const std::vector<std::string_view>& columns
   out += '\n';
 }
 
+template <class T>
+void append_cells(std::vector<std::string>& cells, const T& item, const std::vector<Column<T>>& table) {
+  for (const auto& c : table) {
+    cells.push_back(std::visit(
+        Overloaded{[&](std::string T::*m) { return cell(item.*m); }, [&](double T::*m) { return num(item.*m); },
+                   [&](std::optional<double> T::*m) { return num(item.*m); },
+                   [&](int T::*m) { return std::to_string(item.*m); }},
+        c.member));
+  }
+}
+
+template <class T>
+std::string items_text(const std::vector<T>& items, const std::vector<Column<T>>& table) {
+  std::string out;
+  write_header(out, column_names(table, false));
+  std::vector<std::string> cells;
+  for (const T& item : items) {
+    cells.clear();
+    append_cells(cells, item, table);
+    write_row(out, cells);
+  }
+  return out;
+}
+
 // The six files' text, in the order load() reads them.
 std::vector<std::pair<Table, std::string>> catalog_texts(const Catalog& catalog) {
   std::vector<std::pair<Table, std::string>> files;
-  std::string out;
-  write_header(out, kMotorColumns);
-  for (const Motor& m : catalog.motors) {
-    write_row(out, {cell(m.id), cell(m.maker), cell(m.model), num(m.kv_rpm_per_v), num(m.mass_g),
-                    std::to_string(m.min_cells), std::to_string(m.max_cells), num(m.max_current_a), num(m.max_power_w),
-                    num(m.resistance_ohm), num(m.no_load_current_a), num(m.price_usd), cell(m.source)});
-  }
-  files.emplace_back(Table::kMotors, std::move(out));
-  out.clear();
-  write_header(out, kPropellerColumns);
-  for (const Propeller& p : catalog.propellers) {
-    write_row(out, {cell(p.id), cell(p.maker), cell(p.model), num(p.diameter_in), num(p.pitch_in),
-                    std::to_string(p.blades), num(p.mass_g), num(p.max_rpm), num(p.price_usd), cell(p.source)});
-  }
-  files.emplace_back(Table::kPropellers, std::move(out));
-  out.clear();
-  write_header(out, kCombinationColumns);
-  for (const Combination& k : catalog.combinations) {
-    write_row(out, {cell(k.id), cell(k.motor_id), cell(k.propeller_id), num(k.voltage_v), std::to_string(k.cells),
-                    num(k.max_thrust_g), cell(k.source)});
-  }
-  files.emplace_back(Table::kCombinations, std::move(out));
-  out.clear();
-  write_header(out, kPointColumns);
+  files.emplace_back(Table::kMotors, items_text(catalog.motors, kMotorTable));
+  files.emplace_back(Table::kPropellers, items_text(catalog.propellers, kPropellerTable));
+  files.emplace_back(Table::kCombinations, items_text(catalog.combinations, kCombinationTable));
+  std::string points;
+  write_header(points, column_names(kPointTable, false, {"combination_id"}, {"source"}));
+  std::vector<std::string> cells;
   for (const Combination& k : catalog.combinations) {
     for (const ThrustPoint& p : k.points) {
-      write_row(out, {cell(k.id), num(p.throttle_pct), num(p.thrust_g), num(p.power_w), num(p.current_a), num(p.rpm),
-                      num(p.torque_nm), cell(k.source)});
+      cells = {cell(k.id)};
+      append_cells(cells, p, kPointTable);
+      cells.push_back(cell(k.source));
+      write_row(points, cells);
     }
   }
-  files.emplace_back(Table::kPoints, std::move(out));
-  out.clear();
-  write_header(out, kBatteryColumns);
-  for (const BatteryPack& b : catalog.batteries) {
-    write_row(out, {cell(b.id), cell(b.maker), cell(b.model), std::to_string(b.cells), num(b.capacity_mAh),
-                    num(b.mass_g), num(b.max_discharge_c), num(b.burst_discharge_c), num(b.price_usd), cell(b.source)});
-  }
-  files.emplace_back(Table::kBatteries, std::move(out));
-  out.clear();
-  write_header(out, kEscColumns);
-  for (const Esc& e : catalog.escs) {
-    write_row(out, {cell(e.id), cell(e.maker), cell(e.model), num(e.max_current_a), num(e.burst_current_a),
-                    std::to_string(e.min_cells), std::to_string(e.max_cells), num(e.mass_g), num(e.price_usd),
-                    cell(e.source)});
-  }
-  files.emplace_back(Table::kEscs, std::move(out));
+  files.emplace_back(Table::kPoints, std::move(points));
+  files.emplace_back(Table::kBatteries, items_text(catalog.batteries, kBatteryTable));
+  files.emplace_back(Table::kEscs, items_text(catalog.escs, kEscTable));
   return files;
 }
 

@@ -1,5 +1,7 @@
 // The shipped catalogue loads whole and covers what the thesis chose from; the loader refuses
 // each kind of bad input with file:line:column: field: message.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -230,6 +232,39 @@ TEST(ShippedCatalog, IsReproducedByTheBuildScript) {
     EXPECT_EQ(slurp(out + "/" + f), slurp(kShipped + "/" + f)) << f << " differs from the script's output";
   }
   fs::remove_all(out);
+}
+
+// Writing is reading's inverse, column by column: the shipped catalogue written, read back and
+// written again gives the same six files byte for byte, with the shipped files' headers (every
+// column, in the shipped order), and the thrust points in the shipped order of combinations.
+TEST(ShippedCatalog, WritingAndReadingBackChangesNothing) {
+  auto shipped = load_catalog(kShipped);
+  ASSERT_TRUE(shipped) << shipped.error().to_string();
+  const std::string a =
+      (fs::path(::testing::TempDir()) / ("heliodrone-write-a-" + std::to_string(::getpid()))).string();
+  const std::string b =
+      (fs::path(::testing::TempDir()) / ("heliodrone-write-b-" + std::to_string(::getpid()))).string();
+  ASSERT_TRUE(write_catalog(*shipped, a));
+  auto back = load_catalog(a);
+  ASSERT_TRUE(back) << back.error().to_string();
+  ASSERT_TRUE(write_catalog(*back, b));
+  for (const char* f :
+       {"motors.csv", "propellers.csv", "combinations.csv", "combination_points.csv", "batteries.csv", "escs.csv"}) {
+    const std::string written = slurp(a + "/" + f);
+    EXPECT_EQ(written, slurp(b + "/" + f)) << f;
+    const std::string shipped_text = slurp(kShipped + "/" + f);
+    EXPECT_EQ(written.substr(0, written.find('\n')), shipped_text.substr(0, shipped_text.find('\n'))) << f;
+  }
+  ASSERT_EQ(back->combinations.size(), shipped->combinations.size());
+  for (std::size_t i = 0; i < back->combinations.size(); ++i) {
+    ASSERT_EQ(back->combinations[i].points.size(), shipped->combinations[i].points.size()) << i;
+    for (std::size_t j = 0; j < back->combinations[i].points.size(); ++j) {
+      EXPECT_EQ(back->combinations[i].points[j].thrust_g, shipped->combinations[i].points[j].thrust_g);
+      EXPECT_EQ(back->combinations[i].points[j].current_a, shipped->combinations[i].points[j].current_a);
+    }
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
 }
 
 // Motor masses our build ESTIMATES from Toombs's (motor + propeller) masses, against the KDE
