@@ -1,8 +1,10 @@
 #pragma once
 // Second-order forward-mode dual numbers: value, gradient and Hessian (lower triangle, row-major)
 // in N variables, for exact Hessians of the hover model in the node NLP (bnb/relaxation_nlp.hpp).
-// Same operation set as bnb/dual.hpp (what physics/rotor.hpp and bnb/hover_model.hpp use);
-// found by ADL in namespace heliodrone.
+// The operations of core/dual.hpp that physics/rotor.hpp and physics/hover_model.hpp use (atan is
+// dual.hpp's alone: nothing differentiated twice calls it); found by ADL in namespace heliodrone.
+// Kept apart from Dual rather than written as Dual<Dual>: that would order the operations
+// differently and change the derivatives' last bits, and do N x N work for a symmetric Hessian.
 
 #include <array>
 #include <cmath>
