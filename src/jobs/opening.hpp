@@ -5,7 +5,7 @@
 // formulation file (the CLI commands, run_design/run_pareto/run_coupled, batch, Python) opens
 // through here, so the choice and its report (catalog_dir, catalog_source) are made once.
 //
-//   auto opened = jobs::open_job("f.toml", overrides, "", {Section::kDesign, jobs::CatalogUse::kAlways});
+//   auto opened = jobs::open_job("f.toml", overrides, "", {jobs::Needs::Requires::kDesign, jobs::CatalogUse::kAlways});
 //   if (!opened) return opened.error();
 //   auto job = jobs::DesignJob::create(opened->formulation, *opened->catalog);
 //
