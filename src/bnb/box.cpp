@@ -48,11 +48,13 @@ void FamilySummary::add(const FamilyItem& it) {
 
 BoxSummaries summarise(const Problem& problem, const std::array<std::vector<int>, kNumDomains>& sets) {
   BoxSummaries s;
-  for (int i : sets[kPairs]) s.pairs.add(problem.pairs()[static_cast<std::size_t>(i)]);
-  for (int i : sets[kEscs]) s.escs.add(problem.escs()[static_cast<std::size_t>(i)]);
-  for (int i : sets[kFamilies]) s.families.add(problem.families()[static_cast<std::size_t>(i)]);
-  for (int i : sets[kRotors]) s.rotors.add(problem.rotors()[static_cast<std::size_t>(i)]);
-  for (int i : sets[kDevices]) s.devices.add(problem.devices()[static_cast<std::size_t>(i)]);
+  for (int d = 0; d < kNumDomains; ++d) {
+    for_domain(d, [&](auto D) {
+      auto& sum = s.get<D>();
+      const auto& items = domain_items<D>(problem);
+      for (int i : sets[D]) sum.add(items[static_cast<std::size_t>(i)]);
+    });
+  }
   return s;
 }
 

@@ -24,6 +24,8 @@
 // tests/bnb/relaxed_solve_test.cpp checks it on random nodes under every model.
 
 #include <array>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "../model/design_model.hpp"
@@ -67,7 +69,57 @@ struct BoxSummaries {
   EscSummary escs;
   FamilySummary families;
   CountSummary rotors, devices;
+  // Domain D's summary, the members in Domain order (for loops over the domains: for_domain()).
+  template <Domain D>
+  auto& get() {
+    return std::get<D>(std::tie(pairs, escs, families, rotors, devices));
+  }
+  template <Domain D>
+  const auto& get() const {
+    return std::get<D>(std::tie(pairs, escs, families, rotors, devices));
+  }
 };
+
+// The problem's items of domain D (what BoxSummaries::get<D>() summarises).
+template <Domain D>
+const auto& domain_items(const Problem& problem) {
+  if constexpr (D == kPairs) {
+    return problem.pairs();
+  } else if constexpr (D == kEscs) {
+    return problem.escs();
+  } else if constexpr (D == kFamilies) {
+    return problem.families();
+  } else if constexpr (D == kRotors) {
+    return problem.rotors();
+  } else {
+    static_assert(D == kDevices);
+    return problem.devices();
+  }
+}
+
+// Calls f(std::integral_constant<Domain, d>{}): the run-time domain as a compile-time one, so a
+// loop over the domains reaches each one's summary (get<D>()) and items (domain_items<D>()) in
+// one body. The one switch over the domains.
+template <class F>
+void for_domain(int d, F&& f) {
+  switch (d) {
+    case kPairs:
+      f(std::integral_constant<Domain, kPairs>{});
+      break;
+    case kEscs:
+      f(std::integral_constant<Domain, kEscs>{});
+      break;
+    case kFamilies:
+      f(std::integral_constant<Domain, kFamilies>{});
+      break;
+    case kRotors:
+      f(std::integral_constant<Domain, kRotors>{});
+      break;
+    case kDevices:
+      f(std::integral_constant<Domain, kDevices>{});
+      break;
+  }
+}
 
 // The five summaries of a node's item sets.
 BoxSummaries summarise(const Problem& problem, const std::array<std::vector<int>, kNumDomains>& sets);

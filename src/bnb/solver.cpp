@@ -465,28 +465,11 @@ void Search::process(Node node) {
       BoxSummaries s = base;
       for (std::size_t k = 0; k < set.size(); ++k) {
         const int i = set[k];
-        switch (d) {
-          case kPairs:
-            s.pairs = {};
-            s.pairs.add(pb_.pairs()[static_cast<std::size_t>(i)]);
-            break;
-          case kEscs:
-            s.escs = {};
-            s.escs.add(pb_.escs()[static_cast<std::size_t>(i)]);
-            break;
-          case kFamilies:
-            s.families = {};
-            s.families.add(pb_.families()[static_cast<std::size_t>(i)]);
-            break;
-          case kRotors:
-            s.rotors = {};
-            s.rotors.add(pb_.rotors()[static_cast<std::size_t>(i)]);
-            break;
-          case kDevices:
-            s.devices = {};
-            s.devices.add(pb_.devices()[static_cast<std::size_t>(i)]);
-            break;
-        }
+        for_domain(d, [&](auto D) {
+          auto& sum = s.get<D>();
+          sum = {};
+          sum.add(domain_items<D>(pb_)[static_cast<std::size_t>(i)]);
+        });
         const double score = probe_score(s);
         if (score == kNoScore || prunable(score)) {
           if (score != kNoScore && near(score)) {
@@ -610,46 +593,15 @@ void Search::branch(Node& node, const BoxSummaries& base, double bound, const st
         if ((in_low[k] != 0) == low) add(static_cast<std::size_t>(set[k]));
       }
     };
-    switch (d) {
-      case kPairs:
-        s.pairs = {};
-        each([&](std::size_t i) { s.pairs.add(pb_.pairs()[i]); });
-        break;
-      case kEscs:
-        s.escs = {};
-        each([&](std::size_t i) { s.escs.add(pb_.escs()[i]); });
-        break;
-      case kFamilies:
-        s.families = {};
-        each([&](std::size_t i) { s.families.add(pb_.families()[i]); });
-        break;
-      case kRotors:
-        s.rotors = {};
-        each([&](std::size_t i) { s.rotors.add(pb_.rotors()[i]); });
-        break;
-      case kDevices:
-        s.devices = {};
-        each([&](std::size_t i) { s.devices.add(pb_.devices()[i]); });
-        break;
-    }
-    const double score = probe_score(s);
-    switch (d) {
-      case kPairs:
-        s.pairs = base.pairs;
-        break;
-      case kEscs:
-        s.escs = base.escs;
-        break;
-      case kFamilies:
-        s.families = base.families;
-        break;
-      case kRotors:
-        s.rotors = base.rotors;
-        break;
-      case kDevices:
-        s.devices = base.devices;
-        break;
-    }
+    double score = kNoScore;
+    for_domain(d, [&](auto D) {
+      auto& sum = s.get<D>();
+      const auto& items = domain_items<D>(pb_);
+      sum = {};
+      each([&](std::size_t i) { sum.add(items[i]); });
+      score = probe_score(s);
+      sum = base.get<D>();
+    });
     return score;
   };
   for (int d = 0; d < kNumDomains; ++d) {
