@@ -1,16 +1,16 @@
 #include "bnb/solver.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
-#include <queue>
 
 #include <fmt/format.h>
 
 #include "bnb/box.hpp"
+#include "bnb/node_queue.hpp"
+#include "bnb/progress.hpp"
 #include "bnb/relaxation_nlp.hpp"
 #include "core/options.hpp"
 
@@ -61,49 +61,14 @@ std::string SolverOptions::validate() const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using Sets = std::array<std::vector<int>, kNumDomains>;
-constexpr double kNoScore = -std::numeric_limits<double>::infinity();
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct Node {
-  Sets sets;
-  double bound = std::numeric_limits<double>::infinity();  // score (maximised)
-  int depth = 0;
-  long id = 0;
-  std::vector<double> warm_x;
-};
-
-struct NodeOrder {
-  // Best bound first; the older node on ties (determinism).
-  bool operator()(const Node& a, const Node& b) const {
-    if (a.bound != b.bound) return a.bound < b.bound;
-    return a.id > b.id;
-  }
-};
-
-// std::priority_queue whose best node is moved out, not copied (same order as top() and pop()).
-class NodeQueue : public std::priority_queue<Node, std::vector<Node>, NodeOrder> {
- public:
-  Node take() {
-    std::pop_heap(c.begin(), c.end(), comp);
-    Node n = std::move(c.back());
-    c.pop_back();
-    return n;
-  }
-};
-
-double leaves_in(const Sets& sets) {
-  double n = 1;
-  for (const auto& s : sets) n *= static_cast<double>(s.size());
-  return n;
-}
-
 class Search {
  public:
   Search(const Problem& problem, const SolverOptions& options, Summary& summary)
-      : pb_(problem), opt_(options), sum_(summary), start_(Clock::now()) {
+      : pb_(problem),
+        opt_(options),
+        sum_(summary),
+        start_(Clock::now()),
+        progress_(options.progress, options.progress_interval_s, start_) {
     if (options.cutoff) cutoff_score_ = to_score(problem.setup().objective, *options.cutoff);
     leaf_options_.relative_tolerance = options.leaf_relative_gap;
     if (!problem.closed_form() && options.leaf_nlp != "none") {
@@ -178,7 +143,7 @@ class Search {
   const SolverOptions& opt_;
   Summary& sum_;
   Clock::time_point start_;
-  Clock::time_point last_progress_ = Clock::now();
+  ProgressReporter progress_;
   std::unique_ptr<nlp::NlpSolver> nlp_;
   std::unique_ptr<nlp::NlpSolver> leaf_nlp_;  // the certified leaf solve's local phase
   LeafSolveOptions leaf_options_;
@@ -235,12 +200,11 @@ class Search {
   }
   bool stopped_ = false;
   std::string stop_reason_;
-  NodeQueue open_;
+  OpenNodes open_;                                              // the dive and the queue
   std::array<std::vector<double>, kNumDomains> probe_scratch_;  // process()'s item scores
   std::vector<std::vector<double>> key_scratch_;                // branch()'s buffers
   std::vector<std::size_t> order_scratch_;
   std::vector<char> in_low_scratch_;
-  std::optional<Node> dive_;
   long next_id_ = 0;
 };
 
@@ -377,19 +341,10 @@ bool Search::limits_hit() {
 }
 
 void Search::report_progress(bool force) {
-  if (!opt_.progress) return;
-  if (!force && std::chrono::duration<double>(Clock::now() - last_progress_).count() < opt_.progress_interval_s) return;
-  last_progress_ = Clock::now();
-  Progress p;
-  p.nodes = sum_.nodes;
-  p.open_nodes = static_cast<long>(open_.size()) + (dive_ ? 1 : 0);
-  p.incumbent = have_inc_ ? objective_of(inc_score_) : std::numeric_limits<double>::quiet_NaN();
-  double bound = have_inc_ ? inc_score_ : kNoScore;
-  if (!open_.empty()) bound = std::max(bound, open_.top().bound);
-  if (dive_) bound = std::max(bound, dive_->bound);
-  p.bound = objective_of(bound);
-  p.seconds = seconds_since(start_);
-  if (!opt_.progress(p)) {
+  if (!progress_.due(force)) return;
+  const double bound = std::max(have_inc_ ? inc_score_ : kNoScore, open_.best_bound());
+  const double incumbent = have_inc_ ? objective_of(inc_score_) : std::numeric_limits<double>::quiet_NaN();
+  if (!progress_.report(sum_.nodes, open_.size(), incumbent, objective_of(bound))) {
     stopped_ = true;
     stop_reason_ = "stopped by the progress callback";
   }
@@ -725,13 +680,13 @@ void Search::branch(Node& node, const BoxSummaries& base, double bound, const st
     children.push_back(std::move(child));
   }
   if (children.empty()) return;
-  if (!have_inc_ && !dive_) {
+  if (!have_inc_ && !open_.diving()) {
     // Dive: the better child next, the other waits in the queue.
     std::size_t better = children.size() == 2 && children[1].bound > children[0].bound ? 1 : 0;
     for (std::size_t k = 0; k < children.size(); ++k) {
       if (k != better) open_.push(std::move(children[k]));
     }
-    dive_ = std::move(children[better]);
+    open_.dive(std::move(children[better]));
     return;
   }
   for (auto& c : children) open_.push(std::move(c));
@@ -755,17 +710,10 @@ void Search::run_branch_and_bound() {
   }
   if (leaves_in(root.sets) == 0) return;
   consider_incumbents();
-  dive_ = std::move(root);
+  open_.dive(std::move(root));
   while (!stopped_) {
     Node node;
-    if (dive_) {
-      node = std::move(*dive_);
-      dive_.reset();
-    } else if (!open_.empty()) {
-      node = open_.take();
-    } else {
-      break;
-    }
+    if (!open_.next(node)) break;
     if (prunable(node.bound)) {
       note_pruned(node.bound, node.sets);
       ++sum_.pruned_nodes;
@@ -778,9 +726,7 @@ void Search::run_branch_and_bound() {
 }
 
 void Search::finish() {
-  double open_bound = kNoScore;
-  if (!open_.empty()) open_bound = open_.top().bound;
-  if (dive_) open_bound = std::max(open_bound, dive_->bound);
+  const double open_bound = open_.best_bound();
   if (have_inc_) {
     sum_.best = best_.front().point;
     sum_.objective = best_.front().point.objective;
