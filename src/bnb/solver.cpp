@@ -11,6 +11,7 @@
 #include "bnb/box.hpp"
 #include "bnb/node_queue.hpp"
 #include "bnb/progress.hpp"
+#include "bnb/propagation.hpp"
 #include "bnb/relaxation_nlp.hpp"
 #include "core/options.hpp"
 
@@ -404,55 +405,23 @@ void Search::process(Node node) {
   // Propagation: probe each item with the rest of the node at its optimistic corner; drop items
   // that cannot be feasible or cannot beat the incumbent.
   const auto t0 = Clock::now();
+  Propagation how;
+  how.probe = [&](const BoxSummaries& s) { return probe_score(s); };
+  how.drop = [&](double score, const Sets& sets, int d, int item) {
+    if (score != kNoScore && !prunable(score)) return false;
+    if (score != kNoScore && near(score)) {
+      const std::vector<int> one{item};
+      note_pruned(score, sets, d, &one);
+    }
+    return true;
+  };
+  how.rounds = opt_.propagation_rounds;
   BoxSummaries base;
-  bool base_current = false;  // base summarises node.sets as they are now
-  for (int round = 0; round < std::max(1, opt_.propagation_rounds); ++round) {
-    bool changed = false;
-    base = summarise(pb_, node.sets);
-    for (int d = 0; d < kNumDomains; ++d) {
-      auto& set = node.sets[static_cast<std::size_t>(d)];
-      auto& scores = probes[static_cast<std::size_t>(d)];
-      scores.assign(set.size(), kNoScore);
-      if (set.size() <= 1) continue;
-      std::size_t kept = 0;  // the items kept move to the front of the set, their scores with them
-      // One copy per domain (the summaries are about a kilobyte): each probe below replaces only
-      // this domain's summary, so the others stay the base's.
-      BoxSummaries s = base;
-      for (std::size_t k = 0; k < set.size(); ++k) {
-        const int i = set[k];
-        for_domain(d, [&](auto D) {
-          auto& sum = s.get<D>();
-          sum = {};
-          sum.add(domain_items<D>(pb_)[static_cast<std::size_t>(i)]);
-        });
-        const double score = probe_score(s);
-        if (score == kNoScore || prunable(score)) {
-          if (score != kNoScore && near(score)) {
-            const std::vector<int> one{i};
-            note_pruned(score, node.sets, d, &one);
-          }
-          ++sum_.items_removed;
-          continue;
-        }
-        set[kept] = i;
-        scores[kept] = score;
-        ++kept;
-      }
-      if (kept != set.size()) changed = true;
-      set.resize(kept);
-      scores.resize(kept);
-      if (set.empty()) {
-        ++sum_.infeasible_nodes;
-        sum_.seconds_propagation += seconds_since(t0);
-        return;
-      }
-    }
-    if (!changed) {
-      base_current = true;
-      break;
-    }
+  if (!propagate(pb_, how, node.sets, probes, base, sum_.items_removed)) {
+    ++sum_.infeasible_nodes;
+    sum_.seconds_propagation += seconds_since(t0);
+    return;
   }
-  if (!base_current) base = summarise(pb_, node.sets);
   const Box box = combine(pb_, base);
   sum_.seconds_propagation += seconds_since(t0);
   if (!box.compatible) {
